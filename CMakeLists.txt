@@ -1,0 +1,60 @@
+cmake_minimum_required(VERSION 3.22)
+project(phrisim VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PHRISIM_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(PHRISIM_BUILD_TESTS "Build the test suite" ON)
+option(PHRISIM_BUILD_BENCH "Build the benchmarks" ON)
+
+if(PHRISIM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(GNUInstallDirs)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(mujoco REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+find_package(LAPACK REQUIRED)
+pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
+find_library(SLICOT_LIBRARY NAMES slicot REQUIRED)
+
+# Warnings as errors on our own code only (imported targets' headers are SYSTEM).
+function(phrisim_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror -Wno-maybe-uninitialized)
+endfunction()
+
+# Where the source tree's data live, for running from the build tree.
+set(PHRISIM_DATA_SOURCE_DIR "${CMAKE_SOURCE_DIR}")
+set(PHRISIM_DATA_INSTALL_DIR "${CMAKE_INSTALL_FULL_DATADIR}/phrisim")
+
+foreach(room common controllers human_models scenario sim sim/mujoco render runner cli)
+  if(EXISTS "${CMAKE_SOURCE_DIR}/src/${room}/CMakeLists.txt")
+    add_subdirectory(src/${room})
+  endif()
+endforeach()
+
+if(PHRISIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PHRISIM_BUILD_BENCH AND EXISTS "${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt")
+  add_subdirectory(bench)
+endif()
+
+install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/phrisim/models)
+install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/phrisim/scenarios)

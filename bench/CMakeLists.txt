@@ -1,0 +1,14 @@
+find_package(benchmark REQUIRED)
+
+function(phrisim_bench name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE benchmark::benchmark)
+  phrisim_warnings(${name})
+  target_compile_definitions(${name} PRIVATE PHRISIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endfunction()
+
+foreach(room controllers human_models scenario sim mujoco render batch)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${room}/CMakeLists.txt")
+    add_subdirectory(${room})
+  endif()
+endforeach()

@@ -1,0 +1,44 @@
+// Continuous algebraic Riccati equation 0 = A'P + P A - P B R^-1 B' P + Q.
+#pragma once
+#include <string>
+
+#include "common/types.h"
+
+namespace phrisim {
+
+enum class SolveStatus {
+  ok,
+  invalid_input,     // wrong sizes, non-finite entries, R not positive definite, Q not symmetric
+  not_stabilising,   // no stabilising solution (not stabilisable / not detectable)
+  no_convergence,    // an iteration hit its cap
+  inaccurate,        // a solution was found but its relative residual is above tolerance
+};
+const char* to_string(SolveStatus s);
+
+struct CareResult {
+  Mat P;                      // symmetric stabilising solution
+  Mat K;                      // R^-1 B' P
+  double residual = 0;        // ||A'P + PA - PBR^-1B'P + Q||_F / (||A'P||+||PA||+||PBR^-1B'P||+||Q||)
+  bool stabilising = false;   // A - B K Hurwitz
+  SolveStatus status = SolveStatus::invalid_input;
+  std::string message;        // why, when status != ok
+  std::string method;         // which algorithm produced P (e.g. "slicot-sb02od", "schur+newton")
+  bool ok() const { return status == SolveStatus::ok; }
+};
+
+struct CareOptions {
+  double residual_tol = 1e-10;  // relative residual required for status ok
+  int newton_steps = 2;         // Newton (Kleinman) refinement steps after the Schur solve
+};
+
+CareResult solve_care(const Mat& A, const Mat& B, const Mat& Q, const Mat& R,
+                      const CareOptions& opt = {});
+
+// Relative residual as defined in CareResult.
+double care_residual(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat& P);
+
+// Continuous Lyapunov equation A'X + X A + Q = 0 (A Hurwitz). Throws std::runtime_error if the
+// solve fails.
+Mat solve_lyapunov(const Mat& A, const Mat& Q);
+
+}  // namespace phrisim

@@ -1,0 +1,118 @@
+// The typed scenario: what a YAML file (after extends, --set and the sweep point) says, with
+// every default filled in. Loading and validation live in loader.h.
+#pragma once
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "controllers/game.h"
+
+namespace phrisim {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct TaskSpec {
+  Vec z0, ref_h, ref_r;  // 2n each; defaults z0 = 0, ref_h = ref_r = 0
+};
+
+// controller.alpha may be a number, a schedule [[t, alpha], ...] or driven by a law.
+struct ArbitrationSpec {
+  bool enabled = false;     // true when controller.arbitration is given
+  std::string law = "force";
+  double gain = 0.02;       // 1/(N s)
+  double alpha_min = 0.05;
+  double alpha_max = 0.95;
+  double rate_limit = 0.5;  // 1/s
+};
+
+struct SwitchingSpec {
+  ControllerType human_leads = ControllerType::cgt;
+  ControllerType robot_leads = ControllerType::ncgt;
+  double threshold = 0.5;
+  double hysteresis = 0.05;  // half-width
+  double blend = 0.1;        // s
+};
+
+struct ControllerSpec {
+  ControllerType type = ControllerType::cgt;
+  bool switching = false;   // controller.type: switching (then `switch_spec` applies)
+  double alpha = 0.5;       // the number (or the schedule's value at t = 0)
+  std::vector<std::pair<double, double>> alpha_schedule;  // [[t, alpha], ...]; empty = constant
+  ArbitrationSpec arbitration;
+  SwitchingSpec switch_spec;
+};
+
+struct NoiseSpec {
+  double std = 0.0;  // N
+  enum class Kind { white, ou } kind = Kind::white;
+  double tau = 0.1;   // s, OU correlation time
+  uint64_t seed = 1;
+};
+
+struct BeliefSpec {
+  std::optional<ControllerType> type;  // default: the robot's controller
+  std::optional<double> alpha;         // default: the robot's alpha
+};
+
+struct HumanSpec {
+  std::string model = "ideal";  // ideal | ioc
+  std::string fit;              // with model: ioc; path resolved relative to the scenario file
+  NoiseSpec noise;
+  double delay = 0.0;       // s
+  double lag = 0.0;         // s
+  double saturation = kInf; // N
+  double rate_limit = kInf; // N/s
+  BeliefSpec belief;
+};
+
+// Force/torque sensor imperfections for the MuJoCo engine (default off).
+struct SensorSpec {
+  double noise_std = 0.0;   // N
+  double bias = 0.0;        // N, along the task axis
+  double filter_tau = 0.0;  // s, first-order low-pass; 0 = none
+  double deadband = 0.0;    // N
+  uint64_t seed = 2;
+};
+
+struct SimSpec {
+  std::string engine = "linear";  // linear | mujoco
+  double duration = 10.0;         // s
+  double dt = 0.001;              // s
+  double output_dt = 0.0;         // s; 0 = dt
+  std::string axis = "x";         // mujoco, 1-DOF task: x | y | z (base frame)
+  SensorSpec sensor;
+};
+
+struct MetricsSpec {
+  std::vector<double> windows;  // cost windows [0, T]; default {duration}
+};
+
+struct VideoSpec {
+  bool enabled = false;
+  int width = 640;
+  int height = 480;
+  double fps = 30;
+  std::string camera = "side";
+  std::string backend = "osmesa";  // osmesa | egl
+  std::string quality = "default";
+};
+
+struct Scenario {
+  std::string name = "scenario";
+  std::string source_file;  // the file it was loaded from (for relative paths)
+  Plant plant;
+  TaskSpec task;
+  Weights weights;
+  ControllerSpec controller;
+  HumanSpec human;
+  SimSpec sim;
+  MetricsSpec metrics;
+  VideoSpec video;
+
+  int dof() const { return plant.dof(); }
+  double output_dt() const { return sim.output_dt > 0 ? sim.output_dt : sim.dt; }
+};
+
+}  // namespace phrisim

@@ -1,0 +1,18 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test executable per room; each room's folder adds its own.
+function(phrisim_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main)
+  phrisim_warnings(${name})
+  target_compile_definitions(${name} PRIVATE PHRISIM_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data"
+                                             PHRISIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+foreach(room common controllers human_models scenario sim mujoco render cli batch)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${room}/CMakeLists.txt")
+    add_subdirectory(${room})
+  endif()
+endforeach()
