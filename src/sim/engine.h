@@ -32,6 +32,9 @@ class Engine {
   virtual std::vector<std::string> extra_columns() const { return {}; }
   virtual void extra_values(std::vector<double>& /*out*/) const {}
 
+  // Joint positions of the arm (for video frames); empty for engines without one.
+  virtual std::vector<double> joint_positions() const { return {}; }
+
   // Warnings collected so far (e.g. from MuJoCo's handlers), for the log and the summary.
   virtual std::vector<std::string> warnings() const { return {}; }
 };
