@@ -1,0 +1,3 @@
+add_library(phrisim_human human.cc)
+target_link_libraries(phrisim_human PUBLIC phrisim_controllers phrisim_scenario)
+phrisim_warnings(phrisim_human)
