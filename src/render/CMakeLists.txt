@@ -1,0 +1,15 @@
+# Headless video: OpenGL contexts (OSMesa linked directly; EGL loaded with dlopen only when
+# chosen), the MuJoCo scene with overlays, and H.264/MP4 encoding on a second thread.
+add_library(phrisim_render
+  gl_context.cc
+  gl_context_osmesa.cc
+  gl_context_egl.cc
+  scene_renderer.cc
+  mp4_encoder.cc
+  progress_bar.cc
+  video_recorder.cc)
+target_include_directories(phrisim_render PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(phrisim_render
+  PUBLIC phrisim_common Eigen3::Eigen
+  PRIVATE mujoco::mujoco PkgConfig::OSMESA PkgConfig::LIBAV Threads::Threads ${CMAKE_DL_LIBS})
+phrisim_warnings(phrisim_render)

@@ -1,0 +1,217 @@
+#include "render/mp4_encoder.h"
+
+extern "C" {
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+#include <libavutil/imgutils.h>
+#include <libavutil/opt.h>
+#include <libswscale/swscale.h>
+}
+
+#include <cmath>
+#include <fstream>
+
+#include "common/error.h"
+
+namespace phrisim {
+
+std::string av_error_string(int code) {
+  char buf[AV_ERROR_MAX_STRING_SIZE] = "";
+  av_strerror(code, buf, sizeof buf);
+  return buf;
+}
+
+namespace {
+
+struct CodecCtxDeleter {
+  void operator()(AVCodecContext* c) const { avcodec_free_context(&c); }
+};
+struct FrameDeleter {
+  void operator()(AVFrame* f) const { av_frame_free(&f); }
+};
+struct PacketDeleter {
+  void operator()(AVPacket* p) const { av_packet_free(&p); }
+};
+struct SwsDeleter {
+  void operator()(SwsContext* s) const { sws_freeContext(s); }
+};
+// The output context and its file: closed (and freed) together.
+struct FormatCtxDeleter {
+  void operator()(AVFormatContext* f) const {
+    if (f->pb && !(f->oformat->flags & AVFMT_NOFILE)) avio_closep(&f->pb);
+    avformat_free_context(f);
+  }
+};
+using CodecCtx = std::unique_ptr<AVCodecContext, CodecCtxDeleter>;
+using Frame = std::unique_ptr<AVFrame, FrameDeleter>;
+using Packet = std::unique_ptr<AVPacket, PacketDeleter>;
+
+void check(int ret, const std::string& what) {
+  if (ret < 0) throw RunError("video: " + what + ": " + av_error_string(ret));
+}
+
+// H.264 first (libx264 by name, so a hardware-only H.264 wrapper is not picked first), then
+// MPEG-4 Part 2, which every libavcodec build has.
+const AVCodec* find_video_encoder() {
+  if (const AVCodec* c = avcodec_find_encoder_by_name("libx264")) return c;
+  if (const AVCodec* c = avcodec_find_encoder(AV_CODEC_ID_H264)) return c;
+  return avcodec_find_encoder(AV_CODEC_ID_MPEG4);
+}
+
+}  // namespace
+
+struct Mp4Encoder::Impl {
+  std::filesystem::path path;
+  EncoderSettings settings;
+  std::unique_ptr<AVFormatContext, FormatCtxDeleter> fmt;
+  CodecCtx enc;
+  AVStream* stream = nullptr;  // owned by fmt
+  Frame frame;
+  Packet packet;
+  std::unique_ptr<SwsContext, SwsDeleter> sws;
+  std::string codec_name;
+  int64_t next_pts = 0;
+  bool finished = false;
+
+  Impl(const std::filesystem::path& p, const EncoderSettings& s) : path(p), settings(s) {
+    if (s.width <= 0 || s.height <= 0 || s.width % 2 || s.height % 2) {
+      throw InputError("video.width/height: error: size " + std::to_string(s.width) + "x" +
+                       std::to_string(s.height) + " must be positive and even (yuv420p)");
+    }
+    if (!(std::isfinite(s.fps) && s.fps > 0)) {
+      throw InputError("video.fps: error: must be a positive number");
+    }
+    AVFormatContext* f = nullptr;
+    check(avformat_alloc_output_context2(&f, nullptr, "mp4", path.c_str()),
+          "cannot make an MP4 muxer for " + path.string());
+    fmt.reset(f);
+
+    const AVCodec* codec = find_video_encoder();
+    if (!codec) throw RunError("video: libavcodec has neither an H.264 nor an MPEG-4 encoder");
+    codec_name = codec->name;
+    enc.reset(avcodec_alloc_context3(codec));
+    if (!enc) throw RunError("video: avcodec_alloc_context3 failed");
+    const AVRational rate = av_d2q(s.fps, 1 << 16);
+    enc->width = s.width;
+    enc->height = s.height;
+    enc->pix_fmt = AV_PIX_FMT_YUV420P;
+    enc->framerate = rate;
+    enc->time_base = av_inv_q(rate);  // one tick per frame
+    enc->gop_size = std::max(1, static_cast<int>(std::lround(2 * s.fps)));
+    enc->thread_count = 0;  // the encoder's own choice
+    if (codec->id == AV_CODEC_ID_H264) {
+      const char* preset = s.quality == "high"   ? "medium"
+                           : s.quality == "fast" ? "ultrafast"
+                                                 : "veryfast";
+      av_opt_set(enc->priv_data, "preset", preset, 0);
+      av_opt_set(enc->priv_data, "crf", s.quality == "high" ? "18" : "23", 0);
+    } else {
+      enc->flags |= AV_CODEC_FLAG_QSCALE;
+      enc->global_quality = FF_QP2LAMBDA * (s.quality == "high" ? 2 : 4);
+    }
+    if (fmt->oformat->flags & AVFMT_GLOBALHEADER) enc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+    check(avcodec_open2(enc.get(), codec, nullptr), "cannot open encoder " + codec_name);
+
+    stream = avformat_new_stream(fmt.get(), nullptr);
+    if (!stream) throw RunError("video: avformat_new_stream failed");
+    stream->time_base = enc->time_base;
+    stream->avg_frame_rate = rate;
+    check(avcodec_parameters_from_context(stream->codecpar, enc.get()),
+          "avcodec_parameters_from_context");
+
+    check(avio_open(&fmt->pb, path.c_str(), AVIO_FLAG_WRITE), "cannot write " + path.string());
+    AVDictionary* opts = nullptr;
+    av_dict_set(&opts, "movflags", "+faststart", 0);  // index first: plays while downloading
+    const int ret = avformat_write_header(fmt.get(), &opts);
+    av_dict_free(&opts);
+    check(ret, "cannot write the MP4 header of " + path.string());
+
+    frame.reset(av_frame_alloc());
+    packet.reset(av_packet_alloc());
+    if (!frame || !packet) throw RunError("video: out of memory");
+    frame->format = AV_PIX_FMT_YUV420P;
+    frame->width = s.width;
+    frame->height = s.height;
+    check(av_frame_get_buffer(frame.get(), 0), "av_frame_get_buffer");
+    sws.reset(sws_getContext(s.width, s.height, AV_PIX_FMT_RGB24, s.width, s.height,
+                             AV_PIX_FMT_YUV420P, SWS_BILINEAR, nullptr, nullptr, nullptr));
+    if (!sws) throw RunError("video: sws_getContext failed");
+  }
+
+  // Moves every packet the encoder has ready into the file.
+  void drain() {
+    for (;;) {
+      const int ret = avcodec_receive_packet(enc.get(), packet.get());
+      if (ret == AVERROR(EAGAIN) || ret == AVERROR_EOF) return;
+      check(ret, "encoding with " + codec_name);
+      av_packet_rescale_ts(packet.get(), enc->time_base, stream->time_base);
+      packet->duration = av_rescale_q(1, enc->time_base, stream->time_base);
+      packet->stream_index = stream->index;
+      check(av_interleaved_write_frame(fmt.get(), packet.get()), "writing " + path.string());
+    }
+  }
+
+  void encode(const uint8_t* rgb) {
+    if (finished) throw RunError("video: frame after finish()");
+    check(av_frame_make_writable(frame.get()), "av_frame_make_writable");
+    const uint8_t* src[1] = {rgb};
+    const int src_stride[1] = {settings.width * 3};
+    sws_scale(sws.get(), src, src_stride, 0, settings.height, frame->data, frame->linesize);
+    frame->pts = next_pts++;
+    check(avcodec_send_frame(enc.get(), frame.get()), "encoding with " + codec_name);
+    drain();
+  }
+
+  void finish() {
+    if (finished) return;
+    finished = true;
+    check(avcodec_send_frame(enc.get(), nullptr), "flushing " + codec_name);
+    drain();
+    check(av_write_trailer(fmt.get()), "writing the MP4 index of " + path.string());
+    check(avio_closep(&fmt->pb), "closing " + path.string());
+  }
+};
+
+Mp4Encoder::Mp4Encoder(const std::filesystem::path& path, const EncoderSettings& settings)
+    : impl_(std::make_unique<Impl>(path, settings)) {}
+Mp4Encoder::~Mp4Encoder() = default;
+void Mp4Encoder::encode(const uint8_t* rgb) { impl_->encode(rgb); }
+void Mp4Encoder::finish() { impl_->finish(); }
+const std::string& Mp4Encoder::codec_name() const { return impl_->codec_name; }
+int64_t Mp4Encoder::frames() const { return impl_->next_pts; }
+
+void write_png(const std::filesystem::path& path, const uint8_t* rgb, int width, int height) {
+  const AVCodec* codec = avcodec_find_encoder(AV_CODEC_ID_PNG);
+  if (!codec) throw RunError("snapshot: libavcodec has no PNG encoder");
+  CodecCtx ctx(avcodec_alloc_context3(codec));
+  if (!ctx) throw RunError("snapshot: avcodec_alloc_context3 failed");
+  ctx->width = width;
+  ctx->height = height;
+  ctx->pix_fmt = AV_PIX_FMT_RGB24;
+  ctx->time_base = AVRational{1, 1};
+  check(avcodec_open2(ctx.get(), codec, nullptr), "snapshot: cannot open the PNG encoder");
+  Frame frame(av_frame_alloc());
+  Packet packet(av_packet_alloc());
+  if (!frame || !packet) throw RunError("snapshot: out of memory");
+  frame->format = AV_PIX_FMT_RGB24;
+  frame->width = width;
+  frame->height = height;
+  check(av_frame_get_buffer(frame.get(), 0), "snapshot: av_frame_get_buffer");
+  av_image_copy_plane(frame->data[0], frame->linesize[0], rgb, width * 3, width * 3, height);
+  frame->pts = 0;
+  check(avcodec_send_frame(ctx.get(), frame.get()), "snapshot: PNG encoding");
+  check(avcodec_send_frame(ctx.get(), nullptr), "snapshot: PNG encoding");
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw RunError("snapshot: cannot write " + path.string());
+  for (;;) {
+    const int ret = avcodec_receive_packet(ctx.get(), packet.get());
+    if (ret == AVERROR(EAGAIN) || ret == AVERROR_EOF) break;
+    check(ret, "snapshot: PNG encoding");
+    out.write(reinterpret_cast<const char*>(packet->data), packet->size);
+    av_packet_unref(packet.get());
+  }
+  out.close();
+  if (!out) throw RunError("snapshot: cannot write " + path.string());
+}
+
+}  // namespace phrisim
