@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds, and runs the whole test suite (ctest): once in Release and
+# once with AddressSanitizer + UndefinedBehaviorSanitizer.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+jobs="$(nproc 2>/dev/null || echo 2)"
+"$root/scripts/deps.sh"
+
+echo "== Release build and tests"
+"$root/scripts/build.sh" "$root/build"
+(cd "$root/build" && ctest --output-on-failure -j "$jobs")
+
+if [ "${PHRISIM_SKIP_SANITIZERS:-0}" != "1" ]; then
+  echo "== ASan + UBSan build and tests"
+  "$root/scripts/build.sh" "$root/build-asan" -DPHRISIM_SANITIZE=ON -DPHRISIM_BUILD_BENCH=OFF \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo
+  export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1"
+  export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+  (cd "$root/build-asan" && ctest --output-on-failure -j "$jobs" -LE slow)
+fi

@@ -1,0 +1,32 @@
+// The exact linear plant M a + D v + K dx = u_h + u_r, propagated exactly over each step with
+// the efforts held (zero-order hold): z_{k+1} = Phi z_k + Gamma (u_h + u_r).
+#pragma once
+#include "controllers/game.h"
+#include "sim/engine.h"
+
+namespace phrisim {
+
+class LinearEngine : public Engine {
+ public:
+  LinearEngine(const Plant& plant, const Vec& z0, double dt);
+
+  int dof() const override { return n_; }
+  Vec z() const override { return z_; }
+  Vec f_meas() const override { return last_u_h_; }
+  bool step(const Vec& u_h, const Vec& u_r) override;
+  std::string failure_reason() const override { return reason_; }
+
+ private:
+  int n_;
+  Mat Phi_, Gamma_;
+  Vec z_, last_u_h_;
+  std::string reason_;
+};
+
+// exp(F h) for the augmented systems used by the engine, the loop and the metrics.
+Mat expm(const Mat& F, double h);
+
+// The state bound beyond which a run counts as diverged.
+constexpr double kDivergenceBound = 1e6;
+
+}  // namespace phrisim

@@ -1,0 +1,44 @@
+// The step loop: each step the human and the robot controller act on the engine's state and
+// the engine advances. The loop never throws mid-run: it stops with a reason (NaN, divergence,
+// the engine's own limits) and keeps what was recorded.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "human_models/human.h"
+#include "scenario/scenario.h"
+#include "sim/engine.h"
+#include "sim/metrics.h"
+#include "sim/sample.h"
+
+namespace phrisim {
+
+using SampleSink = std::function<void(const Sample&)>;
+
+struct LoopOutputs {
+  SampleSink on_output;            // every output sample (sim.output_dt), t = 0 .. duration
+  SampleSink on_frame;             // video frames, at the steps nearest to `frame_times`
+  std::vector<double> frame_times;  // sorted, in [0, duration]
+};
+
+struct LoopResult {
+  bool ok = true;
+  std::string reason;  // why the run stopped early
+  double t_end = 0;    // time of the last recorded state
+  RunMetrics metrics;
+};
+
+// Number of steps of length dt in `duration`; throws InputError when it is not a whole number.
+long whole_steps(double duration, double dt, const char* what);
+
+// Steps `engine` from its current state for sc.sim.duration with the robot's fixed gains.
+LoopResult run_stepped(const Scenario& sc, const Game& game, const ControllerGains& robot,
+                       Human& human, Engine& engine, const LoopOutputs& out);
+
+// The linear plant with a noise-free ideal human and fixed gains: the closed loop is affine LTI
+// and is solved exactly (matrix exponential of the augmented system) on the output grid.
+LoopResult run_closed_form(const Scenario& sc, const Game& game, const ControllerGains& robot,
+                           const Human& human, const LoopOutputs& out);
+
+}  // namespace phrisim

@@ -1,0 +1,161 @@
+#include "sim/metrics.h"
+
+#include <cmath>
+
+#include "controllers/costs.h"
+
+namespace phrisim {
+
+CostForms cost_forms(const Game& g) {
+  const int n = g.dof(), nz = 2 * n, m = 4 * n + 1;
+  // Selectors: z - r = Pz w - r * w_last, u_h = Ph w, u_r = Pr w.
+  auto offset = [&](const Vec& r) {
+    Mat P = Mat::Zero(nz, m);
+    P.leftCols(nz).setIdentity();
+    P.col(m - 1) = -r;
+    return P;
+  };
+  Mat Ph = Mat::Zero(n, m), Pr = Mat::Zero(n, m);
+  Ph.block(0, nz, n, n).setIdentity();
+  Pr.block(0, nz + n, n, n).setIdentity();
+  const Mat Zh = offset(g.ref_h), Zr = offset(g.ref_r);
+  CostForms f;
+  f.S_h = Zh.transpose() * g.w.Qhh * Zh + Zr.transpose() * g.w.Qhr * Zr +
+          Ph.transpose() * g.w.Rh * Ph;
+  f.S_r = Zh.transpose() * g.w.Qrh * Zh + Zr.transpose() * g.w.Qrr * Zr +
+          Pr.transpose() * g.w.Rr * Pr;
+  return f;
+}
+
+namespace {
+// w' = F w for w = [z; u_h; u_r; 1] with the efforts held: the impedance model.
+Mat held_effort_dynamics(const Game& g) {
+  const int n = g.dof(), nz = 2 * n, m = 4 * n + 1;
+  Mat F = Mat::Zero(m, m);
+  F.topLeftCorner(nz, nz) = g.A;
+  F.block(0, nz, nz, n) = g.Bh;
+  F.block(0, nz + n, nz, n) = g.Br;
+  return F;
+}
+}  // namespace
+
+StepCostIntegrator::StepCostIntegrator(const Game& g, double dt,
+                                       const std::vector<double>& windows)
+    : dt_(dt), n_(g.dof()), w_(Vec::Zero(4 * g.dof() + 1)) {
+  const CostForms forms = cost_forms(g);
+  const Mat F = held_effort_dynamics(g);
+  W_h_ = quadratic_integral(F, forms.S_h, dt);
+  W_r_ = quadratic_integral(F, forms.S_r, dt);
+  for (double T : windows) {
+    Window w;
+    w.T = T;
+    // Steps fully inside [0, T]; tolerate T a rounding error away from the grid.
+    const double steps = T / dt;
+    const double rounded = std::round(steps);
+    if (std::abs(steps - rounded) <= 1e-9 * std::max(1.0, steps)) {
+      w.full_steps = static_cast<long>(rounded);
+      w.frac = 0;
+    } else {
+      w.full_steps = static_cast<long>(std::floor(steps));
+      w.frac = T - static_cast<double>(w.full_steps) * dt;
+      w.W_h_part = quadratic_integral(F, forms.S_h, w.frac);
+      w.W_r_part = quadratic_integral(F, forms.S_r, w.frac);
+    }
+    windows_.push_back(std::move(w));
+  }
+}
+
+void StepCostIntegrator::add_step(long k, const Vec& z, const Vec& u_h, const Vec& u_r,
+                                  const Vec& u_h_nominal) {
+  const int nz = 2 * n_;
+  w_.head(nz) = z;
+  w_.segment(nz, n_) = u_h;
+  w_.segment(nz + n_, n_) = u_r;
+  w_(4 * n_) = 1.0;
+  const double jh = w_.dot(W_h_ * w_), jr = w_.dot(W_r_ * w_);
+  const double du = (u_h - u_h_nominal).norm();
+  const double unom = u_h_nominal.norm();
+  du_total_ += du * dt_;
+  umax_total_ = std::max(umax_total_, unom);
+  for (Window& win : windows_) {
+    if (k < win.full_steps) {
+      win.J_h += jh;
+      win.J_r += jr;
+      win.du += du * dt_;
+      win.umax = std::max(win.umax, unom);
+    } else if (k == win.full_steps && win.frac > 0) {
+      win.J_h += w_.dot(win.W_h_part * w_);
+      win.J_r += w_.dot(win.W_r_part * w_);
+      win.du += du * win.frac;
+      win.umax = std::max(win.umax, unom);
+    }
+  }
+}
+
+namespace {
+double normalised_effort_error(double du, double umax) { return umax > 0 ? du / umax : 0.0; }
+}  // namespace
+
+std::vector<WindowMetrics> StepCostIntegrator::windows() const {
+  std::vector<WindowMetrics> out;
+  for (const Window& w : windows_)
+    out.push_back({w.T, w.J_h, w.J_r, normalised_effort_error(w.du, w.umax)});
+  return out;
+}
+
+double StepCostIntegrator::E_u_total() const {
+  return normalised_effort_error(du_total_, umax_total_);
+}
+
+std::vector<WindowMetrics> closed_form_costs(const Game& g, const ControllerGains& robot,
+                                             const Mat& K_h, const Vec& s_h, const Vec& z0,
+                                             const std::vector<double>& windows) {
+  // With u_h = -K_h (z - s_h) and u_r = -K_r (z - s_r), v = [z; 1] maps to w = [z; u_h; u_r; 1]
+  // by a constant matrix L, and v' = F v.
+  const int n = g.dof(), nz = 2 * n, m = 4 * n + 1;
+  Mat L = Mat::Zero(m, nz + 1);
+  L.topLeftCorner(nz, nz).setIdentity();
+  L.block(nz, 0, n, nz) = -K_h;
+  L.block(nz, nz, n, 1) = K_h * s_h;
+  L.block(nz + n, 0, n, nz) = -robot.K_r;
+  L.block(nz + n, nz, n, 1) = robot.K_r * robot.s_r;
+  L(m - 1, nz) = 1.0;
+  const Mat F = held_effort_dynamics(g).topRows(nz) * L;  // z' rows
+  Mat Fv = Mat::Zero(nz + 1, nz + 1);
+  Fv.topRows(nz) = F;
+  const CostForms forms = cost_forms(g);
+  const Mat Sh = L.transpose() * forms.S_h * L, Sr = L.transpose() * forms.S_r * L;
+  Vec v(nz + 1);
+  v << z0, 1.0;
+  std::vector<WindowMetrics> out;
+  for (double T : windows) {
+    const double jh = v.dot(quadratic_integral(Fv, Sh, T) * v);
+    const double jr = v.dot(quadratic_integral(Fv, Sr, T) * v);
+    out.push_back({T, jh, jr, 0.0});
+  }
+  return out;
+}
+
+void settling_and_overshoot(const std::vector<double>& pos, int n, double out_dt,
+                            double& settling_time, double& overshoot_pct) {
+  settling_time = 0;
+  overshoot_pct = 0;
+  const size_t samples = pos.size() / static_cast<size_t>(n);
+  if (samples < 2) return;
+  const Eigen::Map<const Mat> P(pos.data(), n, static_cast<Eigen::Index>(samples));
+  const Vec p0 = P.col(0), pf = P.col(P.cols() - 1);
+  const double travel = (pf - p0).norm();
+  if (!(travel > 0)) return;
+  const Vec dir = (pf - p0) / travel;
+  const double band = 0.02 * travel;
+  double beyond = 0;
+  Eigen::Index last_out = -1;
+  for (Eigen::Index j = 0; j < P.cols(); ++j) {
+    if ((P.col(j) - pf).norm() > band) last_out = j;
+    beyond = std::max(beyond, (P.col(j) - p0).dot(dir) - travel);
+  }
+  settling_time = last_out < 0 ? 0.0 : static_cast<double>(last_out + 1) * out_dt;
+  overshoot_pct = 100.0 * beyond / travel;
+}
+
+}  // namespace phrisim

@@ -1,0 +1,70 @@
+// Run metrics: costs J_h, J_r (eqs. 5-6) on each window [0, T], E_u (eq. 18), settling time,
+// overshoot, final state. Costs are integrated exactly for the impedance model: per step with
+// the efforts held (StepCostIntegrator), or in one closed form for an LTI closed loop.
+#pragma once
+#include <vector>
+
+#include "controllers/controllers.h"
+
+namespace phrisim {
+
+struct WindowMetrics {
+  double T = 0;
+  double J_h = 0, J_r = 0;
+  double E_u = 0;  // eq. 18 on [0, T]
+};
+
+struct RunMetrics {
+  std::vector<WindowMetrics> windows;
+  double E_u = 0;            // eq. 18 on [0, duration]
+  double settling_time = 0;  // s: last leaving of the 2 % band around the final position
+  double overshoot_pct = 0;  // % of the travel, beyond the final position
+  Vec final_state;
+};
+
+// The augmented integrands of J_h and J_r as quadratic forms in w = [z; u_h; u_r; 1].
+struct CostForms {
+  Mat S_h, S_r;
+};
+CostForms cost_forms(const Game& g);
+
+// Integrates J_h, J_r and E_u step by step: over [t_k, t_k + dt) the efforts are held and the
+// state follows the impedance model, so each step's integral is the exact w_k' W w_k.
+class StepCostIntegrator {
+ public:
+  StepCostIntegrator(const Game& g, double dt, const std::vector<double>& windows);
+  // Adds step k (t_k = k dt) with state z_k, applied efforts and the nominal human effort.
+  void add_step(long k, const Vec& z, const Vec& u_h, const Vec& u_r, const Vec& u_h_nominal);
+  // Completed windows; windows not reached (a run stopped early) keep what was integrated.
+  std::vector<WindowMetrics> windows() const;
+  // E_u over everything added so far.
+  double E_u_total() const;
+
+ private:
+  struct Window {
+    double T;
+    long full_steps;  // steps entirely inside [0, T]
+    double frac;      // length of the partial step at the end (0 when T is on the grid)
+    Mat W_h_part, W_r_part;
+    double J_h = 0, J_r = 0, du = 0, umax = 0;
+  };
+  double dt_;
+  int n_;
+  Mat W_h_, W_r_;
+  Vec w_;
+  std::vector<Window> windows_;
+  double du_total_ = 0, umax_total_ = 0;
+};
+
+// Costs of the LTI closed loop z' = A_cl z + c (noise-free ideal human, fixed gains), exact on
+// each window: one block exponential per window.
+std::vector<WindowMetrics> closed_form_costs(const Game& g, const ControllerGains& robot,
+                                             const Mat& K_h, const Vec& s_h, const Vec& z0,
+                                             const std::vector<double>& windows);
+
+// Settling time (2 % band around the final position) and overshoot (% of the travel) from the
+// sampled positions; `pos` holds n values per sample, samples at t = j * out_dt.
+void settling_and_overshoot(const std::vector<double>& pos, int n, double out_dt,
+                            double& settling_time, double& overshoot_pct);
+
+}  // namespace phrisim
