@@ -35,4 +35,21 @@ struct LoadedScenario {
 LoadedScenario load_scenario(const std::string& path,
                              const std::vector<std::string>& overrides = {});
 
+// The same from text in memory (tests, fuzzing): `path` names it in messages and anchors
+// relative `extends` and `human.fit` paths; only bases are read from disk.
+LoadedScenario load_scenario_text(const std::string& text, const std::string& path,
+                                  const std::vector<std::string>& overrides = {});
+
+// YAML of a typed scenario: every key, numbers in shortest round-trip form (.inf for
+// infinity), matrices as full lists of rows, strings quoted. Loading it gives `s` back
+// bit for bit (except `source_file`). This is what `resolved_yaml` holds.
+std::string scenario_to_yaml(const Scenario& s);
+
+// Names of the fields in which `a` and `b` differ ("" when identical; doubles compared
+// bitwise; `source_file` ignored).
+std::string scenario_difference(const Scenario& a, const Scenario& b);
+
+// Limits of interface.md ("Stated limits") that the loader enforces besides the parser's.
+constexpr size_t kMaxSweepPoints = 100000;
+
 }  // namespace phrisim

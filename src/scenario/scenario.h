@@ -14,14 +14,16 @@ namespace phrisim {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct TaskSpec {
-  Vec z0, ref_h, ref_r;  // 2n each; defaults z0 = 0, ref_h = ref_r = 0
+  // 2n each; defaults (the paper's): z0 = 0, ref_h = [1 (n times), 0 (n times)],
+  // ref_r = [0.5 (n times), 0 (n times)].
+  Vec z0, ref_h, ref_r;
 };
 
 // controller.alpha may be a number, a schedule [[t, alpha], ...] or driven by a law.
 struct ArbitrationSpec {
-  bool enabled = false;     // true when controller.arbitration is given
+  bool enabled = false;  // true when controller.arbitration is given
   std::string law = "force";
-  double gain = 0.02;       // 1/(N s)
+  double gain = 0.02;  // 1/(N s)
   double alpha_min = 0.05;
   double alpha_max = 0.95;
   double rate_limit = 0.5;  // 1/s
@@ -36,9 +38,10 @@ struct SwitchingSpec {
 };
 
 struct ControllerSpec {
+  // With switching: the controller active at t = 0 (human leads iff alpha >= threshold).
   ControllerType type = ControllerType::cgt;
-  bool switching = false;   // controller.type: switching (then `switch_spec` applies)
-  double alpha = 0.5;       // the number (or the schedule's value at t = 0)
+  bool switching = false;  // controller.type: switching (then `switch_spec` applies)
+  double alpha = 0.5;      // the number (or the schedule's value at t = 0)
   std::vector<std::pair<double, double>> alpha_schedule;  // [[t, alpha], ...]; empty = constant
   ArbitrationSpec arbitration;
   SwitchingSpec switch_spec;
@@ -47,7 +50,7 @@ struct ControllerSpec {
 struct NoiseSpec {
   double std = 0.0;  // N
   enum class Kind { white, ou } kind = Kind::white;
-  double tau = 0.1;   // s, OU correlation time
+  double tau = 0.1;  // s, OU correlation time
   uint64_t seed = 1;
 };
 
@@ -58,12 +61,13 @@ struct BeliefSpec {
 
 struct HumanSpec {
   std::string model = "ideal";  // ideal | ioc
-  std::string fit;              // with model: ioc; path resolved relative to the scenario file
+  std::string fit;  // with model: ioc; absolute path (resolved relative to the file it was
+                    // written in; a --set value relative to the working directory); "" = none
   NoiseSpec noise;
-  double delay = 0.0;       // s
-  double lag = 0.0;         // s
-  double saturation = kInf; // N
-  double rate_limit = kInf; // N/s
+  double delay = 0.0;        // s
+  double lag = 0.0;          // s
+  double saturation = kInf;  // N
+  double rate_limit = kInf;  // N/s
   BeliefSpec belief;
 };
 
@@ -80,7 +84,7 @@ struct SimSpec {
   std::string engine = "linear";  // linear | mujoco
   double duration = 10.0;         // s
   double dt = 0.001;              // s
-  double output_dt = 0.0;         // s; 0 = dt
+  double output_dt = 0.0;         // s; 0 = dt (the loader always fills in the value it means)
   std::string axis = "x";         // mujoco, 1-DOF task: x | y | z (base frame)
   SensorSpec sensor;
 };
@@ -100,8 +104,9 @@ struct VideoSpec {
 };
 
 struct Scenario {
-  std::string name = "scenario";
-  std::string source_file;  // the file it was loaded from (for relative paths)
+  std::string name = "scenario";  // default: the file's stem (if a valid name), else this
+  std::string description;        // free text, not used by any computation
+  std::string source_file;        // the file it was loaded from (for relative paths)
   Plant plant;
   TaskSpec task;
   Weights weights;
