@@ -1,0 +1,64 @@
+#include "sim/admittance.h"
+
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "common/error.h"
+
+namespace phrisim {
+
+namespace {
+void check_square(const Mat& X, int n, const char* name) {
+  if (X.rows() != n || X.cols() != n)
+    throw InputError(std::string("admittance: ") + name + " must be " + std::to_string(n) + "x" +
+                     std::to_string(n) + " (got " + std::to_string(X.rows()) + "x" +
+                     std::to_string(X.cols()) + ")");
+  if (!X.allFinite()) throw InputError(std::string("admittance: ") + name + " is not finite");
+}
+}  // namespace
+
+Admittance::Admittance(const Mat& M, const Mat& D, const Mat& K, double dt)
+    : n_(static_cast<int>(M.rows())), dt_(dt) {
+  if (n_ < 1 || n_ > 6)
+    throw InputError("admittance: dof must be 1..6 (got " + std::to_string(n_) + ")");
+  check_square(M, n_, "M");
+  check_square(D, n_, "D");
+  check_square(K, n_, "K");
+  if (!(dt > 0) || !std::isfinite(dt))
+    throw InputError("admittance: dt must be positive and finite");
+  if ((M - M.transpose()).norm() > 1e-12 * M.norm())
+    throw InputError("admittance: M must be symmetric");
+  Eigen::LLT<Mat> llt(M);
+  if (llt.info() != Eigen::Success) throw InputError("admittance: M must be positive definite");
+  const Mat Minv = llt.solve(Mat::Identity(n_, n_));
+
+  // exp([[A, B], [0, 0]] dt) = [[Ad, Bd], [0, I]] with A = [[0, I], [-M^-1 K, -M^-1 D]],
+  // B = [[0], [M^-1]].
+  const int nz = 2 * n_;
+  Mat F = Mat::Zero(nz + n_, nz + n_);
+  F.block(0, n_, n_, n_).setIdentity();
+  F.block(n_, 0, n_, n_) = -Minv * K;
+  F.block(n_, n_, n_, n_) = -Minv * D;
+  F.block(n_, nz, n_, n_) = Minv;
+  const Mat E = (F * dt).exp();
+  Ad_ = E.topLeftCorner(nz, nz);
+  Bd_ = E.block(0, nz, nz, n_);
+  s_ = Vec::Zero(nz);
+  next_ = Vec::Zero(nz);
+}
+
+void Admittance::reset() { s_.setZero(); }
+
+void Admittance::reset(const Vec& x, const Vec& v) {
+  if (x.size() != n_ || v.size() != n_)
+    throw InputError("admittance: reset state must have " + std::to_string(n_) + " entries each");
+  s_ << x, v;
+}
+
+const Vec& Admittance::update(const Vec& force) {
+  next_.noalias() = Ad_ * s_;
+  next_.noalias() += Bd_ * force;
+  s_.swap(next_);
+  return s_;
+}
+
+}  // namespace phrisim
