@@ -26,9 +26,18 @@ struct CareResult {
   bool ok() const { return status == SolveStatus::ok; }
 };
 
+// Which algorithm solve_care uses. automatic: ordered Schur + Newton first (cheapest, and on
+// the test corpus as accurate as SLICOT); SLICOT SB02OD is tried only when that result is not
+// stabilising or misses residual_tol, and the better of the two (stabilising first, then the
+// smaller residual) is returned.
+enum class CareMethod { automatic, schur_newton, slicot };
+
 struct CareOptions {
   double residual_tol = 1e-10;  // relative residual required for status ok
   int newton_steps = 2;         // Newton (Kleinman) refinement steps after the Schur solve
+  // Newton steps are skipped once the relative residual is at or below this (rounding level).
+  double refine_below = 1e-14;
+  CareMethod method = CareMethod::automatic;
 };
 
 CareResult solve_care(const Mat& A, const Mat& B, const Mat& Q, const Mat& R,
@@ -36,6 +45,10 @@ CareResult solve_care(const Mat& A, const Mat& B, const Mat& Q, const Mat& R,
 
 // Relative residual as defined in CareResult.
 double care_residual(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat& P);
+
+// Stabilising means every eigenvalue of A - B K has real part below -1e3 eps ||A - B K||_F
+// (a mode closer to the axis than rounding cannot be told from a marginal one).
+bool is_hurwitz(const Mat& A_cl);
 
 // Continuous Lyapunov equation A'X + X A + Q = 0 (A Hurwitz). Throws std::runtime_error if the
 // solve fails.

@@ -16,6 +16,7 @@ struct ControllerGains {
   Vec s_h, s_r;        // set-points: z_ref for CGT (both), ref_h / ref_r for LQR and NCGT
   Vec z_ref;           // CGT only: the shared reference (empty otherwise)
   std::vector<int> z_ref_undetermined;  // CGT: components of z_ref in the null space of Q_gt
+  Mat P_h, P_r;        // Riccati solutions (CGT: the joint P in P_h, P_r empty)
   Mat A_cl;            // A - B_h K_h - B_r K_r
   CVec eig_closed_loop;
   double residual = 0;  // largest relative residual of the Riccati equation(s) solved
@@ -33,7 +34,19 @@ struct NcgtOptions {
   int max_iterations = 200;   // Lyapunov (Gauss-Seidel) iterations from the LQR gains
   int max_newton = 50;        // Newton iterations on the coupled equations if those fail
   double residual_tol = 1e-10;
+  // Optional starting point (both or neither; 2n x 2n symmetric) instead of the LQR solutions,
+  // used to check that different starts reach the same Nash solution.
+  Mat initial_Ph, initial_Pr;
+  bool newton_only = false;  // skip the Riccati iteration, start Newton at the initial point
 };
+
+// Relative residuals of the two coupled NCGT equations (each defined like the CARE one: the
+// Frobenius norm of the equation over the sum of the norms of its terms), given P_h, P_r.
+struct NcgtResiduals {
+  double human = 0, robot = 0;
+  double max() const { return human > robot ? human : robot; }
+};
+NcgtResiduals ncgt_residuals(const Game& g, double alpha, const Mat& P_h, const Mat& P_r);
 
 // Joint LQR with B = [B_h B_r], R_gt = blkdiag(alpha R_h, (1-alpha) R_r), Q_gt; full K blocks;
 // z_ref = pinv(Q_gt) (Q_h ref_h + Q_r ref_r).

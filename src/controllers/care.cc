@@ -1,0 +1,395 @@
+#include "controllers/care.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "controllers/fortran.h"
+
+namespace phrisim {
+namespace {
+
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+// Symmetry and semi-definiteness are checked relative to the matrix norm: hand-written weights
+// are exactly symmetric, computed ones (Q + K'RK) to rounding.
+constexpr double kSymmetryTol = 1e-10;
+
+std::string dims(const Mat& M) {
+  return std::to_string(M.rows()) + "x" + std::to_string(M.cols());
+}
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+bool symmetric(const Mat& M) {
+  return (M - M.transpose()).norm() <= kSymmetryTol * M.norm();
+}
+
+// An empty string when the inputs are acceptable, else what is wrong, naming the matrix.
+std::string validate(const Mat& A, const Mat& B, const Mat& Q, const Mat& R) {
+  const auto n = A.rows();
+  if (n < 1 || A.cols() != n) return "A must be square and non-empty (got " + dims(A) + ")";
+  if (B.rows() != n || B.cols() < 1)
+    return "B must have " + std::to_string(n) + " rows and at least one column (got " + dims(B) +
+           ")";
+  const auto m = B.cols();
+  if (Q.rows() != n || Q.cols() != n)
+    return "Q must be " + std::to_string(n) + "x" + std::to_string(n) + " (got " + dims(Q) + ")";
+  if (R.rows() != m || R.cols() != m)
+    return "R must be " + std::to_string(m) + "x" + std::to_string(m) + " (got " + dims(R) + ")";
+  if (!A.allFinite()) return "A has non-finite entries";
+  if (!B.allFinite()) return "B has non-finite entries";
+  if (!Q.allFinite()) return "Q has non-finite entries";
+  if (!R.allFinite()) return "R has non-finite entries";
+  if (!symmetric(Q)) return "Q must be symmetric";
+  if (!symmetric(R)) return "R must be symmetric";
+  const Mat Qs = 0.5 * (Q + Q.transpose());
+  const Eigen::SelfAdjointEigenSolver<Mat> eq(Qs, Eigen::EigenvaluesOnly);
+  const double qmax = eq.eigenvalues().cwiseAbs().maxCoeff();
+  if (eq.eigenvalues().minCoeff() < -kSymmetryTol * qmax)
+    return "Q must be positive semi-definite (smallest eigenvalue " +
+           num(eq.eigenvalues().minCoeff()) + ")";
+  const Eigen::LLT<Mat> llt(0.5 * (R + R.transpose()));
+  if (llt.info() != Eigen::Success) return "R must be positive definite";
+  return {};
+}
+
+double max_real_part(const Mat& M) {
+  const Eigen::EigenSolver<Mat> es(M, /*computeEigenvectors=*/false);
+  if (es.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
+  return es.eigenvalues().real().maxCoeff();
+}
+
+// Relative residual of 0 = A'P + PA - PGP + Q (definition in care.h) and the residual matrix.
+double residual_g(const Mat& A, const Mat& G, const Mat& Q, const Mat& P, Mat* res = nullptr) {
+  const Mat AtP = A.transpose() * P;
+  const Mat PA = AtP.transpose();  // P symmetric
+  const Mat PGP = P * G * P;
+  Mat Rm = AtP + PA - PGP + Q;
+  const double num_norm = Rm.norm();
+  const double den = AtP.norm() + PA.norm() + PGP.norm() + Q.norm();
+  if (res) *res = std::move(Rm);
+  if (!std::isfinite(num_norm)) return std::numeric_limits<double>::infinity();
+  if (den == 0) return num_norm == 0 ? 0.0 : std::numeric_limits<double>::infinity();
+  return num_norm / den;
+}
+
+// Bartels-Stewart for A'X + XA = C: real Schur A = U T U' (LAPACK dgees), the quasi-triangular
+// T'Y + YT = U'CU by dtrsyl, X = U Y U'. Returns false (with why) when the equation is singular.
+bool lyapunov_solve(const Mat& A, const Mat& C, Mat& X, std::string* why) {
+  const int n = static_cast<int>(A.rows());
+  Mat T = A;
+  Mat U(n, n);
+  std::vector<double> wr(n), wi(n), work(std::max(1, 4 * n));
+  const int lwork = static_cast<int>(work.size());
+  int sdim = 0, info = 0;
+  lapack_logical bwork_dummy[1] = {0};
+  LAPACK_dgees("V", "N", nullptr, &n, T.data(), &n, &sdim, wr.data(), wi.data(), U.data(), &n,
+               work.data(), &lwork, bwork_dummy, &info);
+  if (info != 0) {
+    if (why) *why = "real Schur form of the Lyapunov matrix failed (dgees info " +
+                    std::to_string(info) + ")";
+    return false;
+  }
+  Mat Y = U.transpose() * C * U;
+  const int isgn = 1;
+  double scale = 1.0;
+  LAPACK_dtrsyl("T", "N", &isgn, &n, &n, T.data(), &n, T.data(), &n, Y.data(), &n, &scale, &info);
+  if (info != 0 || !(scale > 0)) {
+    if (why)
+      *why = info == 1 ? "Lyapunov equation singular: A and -A have (nearly) common eigenvalues"
+                       : "dtrsyl failed (info " + std::to_string(info) + ")";
+    return false;
+  }
+  X = U * Y * U.transpose();
+  if (scale != 1.0) X /= scale;
+  X = 0.5 * (X + X.transpose());
+  return X.allFinite();
+}
+
+lapack_logical select_stable(const double* wr, const double* /*wi*/) { return *wr < 0.0; }
+
+// The data every path shares: G = B R^-1 B' and the Cholesky factor of R.
+struct CareProblem {
+  const Mat& A;
+  const Mat& B;
+  Mat Q, R;  // symmetric parts
+  Eigen::LLT<Mat> R_llt;
+  Mat G;
+};
+
+// Newton (Kleinman) refinement in correction form: (A - GP)' dP + dP (A - GP) = -Res(P). Each
+// accepted step must lower the residual; returns the number of steps taken.
+int newton_refine(const CareProblem& pb, Mat& P, double& residual, const CareOptions& opt) {
+  int steps = 0;
+  Mat Rm;
+  residual = residual_g(pb.A, pb.G, pb.Q, P, &Rm);
+  for (int k = 0; k < opt.newton_steps && residual > opt.refine_below; ++k) {
+    const Mat Ac = pb.A - pb.G * P;
+    Mat dP;
+    if (!lyapunov_solve(Ac, -Rm, dP, nullptr)) break;
+    const Mat Pn = P + dP;
+    Mat Rn;
+    const double rn = residual_g(pb.A, pb.G, pb.Q, Pn, &Rn);
+    if (!(rn < residual)) break;
+    P = Pn;
+    residual = rn;
+    Rm = std::move(Rn);
+    ++steps;
+  }
+  return steps;
+}
+
+// K, residual, stabilising and status from a candidate P.
+void finish(const CareProblem& pb, CareResult& r, const CareOptions& opt) {
+  r.P = 0.5 * (r.P + r.P.transpose());
+  if (!r.P.allFinite()) {
+    r.status = SolveStatus::not_stabilising;
+    r.message = r.method + ": non-finite solution";
+    r.stabilising = false;
+    return;
+  }
+  r.K = pb.R_llt.solve(pb.B.transpose() * r.P);
+  r.residual = residual_g(pb.A, pb.G, pb.Q, r.P);
+  const Mat Acl = pb.A - pb.B * r.K;
+  const double re = max_real_part(Acl);
+  r.stabilising = re < -1e3 * kEps * Acl.norm();
+  if (!r.stabilising) {
+    r.status = SolveStatus::not_stabilising;
+    r.message = r.method + ": A - B K has an eigenvalue with real part " + num(re) +
+                " (not in the open left half plane): (A, B) is not stabilisable or (Q, A) not "
+                "detectable";
+  } else if (!(r.residual <= opt.residual_tol)) {
+    r.status = SolveStatus::inaccurate;
+    r.message = r.method + ": relative residual " + num(r.residual) + " above tolerance " +
+                num(opt.residual_tol);
+  } else {
+    r.status = SolveStatus::ok;
+    r.message.clear();
+  }
+}
+
+CareResult failed(const std::string& method, SolveStatus s, const std::string& why) {
+  CareResult r;
+  r.method = method;
+  r.status = s;
+  r.message = method + ": " + why;
+  return r;
+}
+
+void refine_and_finish(const CareProblem& pb, CareResult& r, const CareOptions& opt) {
+  r.P = 0.5 * (r.P + r.P.transpose());
+  if (r.P.allFinite() && opt.newton_steps > 0) {
+    double res = 0;
+    if (newton_refine(pb, r.P, res, opt) > 0) r.method += "+newton";
+  }
+  finish(pb, r, opt);
+}
+
+// Ordered real Schur form of the (balanced, scaled) Hamiltonian [[A, -G], [-Q, -A']]: the
+// stable invariant subspace span [U11; U21] gives P = U21 U11^-1.
+CareResult schur_newton(const CareProblem& pb, const CareOptions& opt) {
+  const int n = static_cast<int>(pb.A.rows());
+  const int n2 = 2 * n;
+  Mat H(n2, n2);
+  H << pb.A, -pb.G, -pb.Q, -pb.A.transpose();
+
+  // Symplectic balancing diag(D, D^-1) (keeps H Hamiltonian): LAPACK's scaling of H, reduced
+  // to d_i = sqrt(s_i / s_{n+i}) rounded to a power of two so that the scaling is exact.
+  Vec d = Vec::Ones(n);
+  {
+    Mat Hb = H;
+    std::vector<double> scale(n2);
+    int ilo = 0, ihi = 0, info = 0;
+    LAPACK_dgebal("S", &n2, Hb.data(), &n2, &ilo, &ihi, scale.data(), &info);
+    if (info == 0) {
+      for (int i = 0; i < n; ++i) {
+        const double e = std::round(0.5 * std::log2(scale[i] / scale[n + i]));
+        if (std::isfinite(e)) d(i) = std::exp2(std::clamp(e, -60.0, 60.0));
+      }
+    }
+  }
+  // Norm scaling of the two off-diagonal blocks: solve for P/sigma with G*sigma and Q/sigma.
+  Mat Gb = d.cwiseInverse().asDiagonal() * pb.G * d.cwiseInverse().asDiagonal();
+  Mat Qb = d.asDiagonal() * pb.Q * d.asDiagonal();
+  const double gn = Gb.norm(), qn = Qb.norm();
+  const double sigma = (gn > 0 && qn > 0) ? std::sqrt(qn / gn) : 1.0;
+  H.topLeftCorner(n, n) = d.cwiseInverse().asDiagonal() * pb.A * d.asDiagonal();
+  H.topRightCorner(n, n) = -sigma * Gb;
+  H.bottomLeftCorner(n, n) = -(1.0 / sigma) * Qb;
+  H.bottomRightCorner(n, n) = -H.topLeftCorner(n, n).transpose();
+
+  Mat U(n2, n2);
+  std::vector<double> wr(n2), wi(n2), work(std::max(1, 8 * n2));
+  std::vector<lapack_logical> bwork(n2);
+  const int lwork = static_cast<int>(work.size());
+  int sdim = 0, info = 0;
+  LAPACK_dgees("V", "S", select_stable, &n2, H.data(), &n2, &sdim, wr.data(), wi.data(),
+               U.data(), &n2, work.data(), &lwork, bwork.data(), &info);
+  const std::string method = "schur+newton";
+  if (info != 0 && info <= n2)
+    return failed(method, SolveStatus::no_convergence, "QR algorithm on the Hamiltonian failed");
+  if (info != 0)
+    return failed(method, SolveStatus::not_stabilising,
+                  "reordering the Hamiltonian's Schur form failed (eigenvalues too close to the "
+                  "imaginary axis)");
+  if (sdim != n)
+    return failed(method, SolveStatus::not_stabilising,
+                  "the Hamiltonian has " + std::to_string(sdim) + " stable eigenvalues instead of " +
+                      std::to_string(n) +
+                      " (eigenvalues on the imaginary axis: (A, B) not stabilisable or (Q, A) not "
+                      "detectable)");
+  const Eigen::PartialPivLU<Mat> lu(U.topLeftCorner(n, n).transpose());
+  const double rcond = lu.rcond();
+  if (!(rcond > 10 * n * kEps))
+    return failed(method, SolveStatus::not_stabilising,
+                  "the stable invariant subspace is not a graph (U11 singular, rcond " +
+                      num(rcond) + "): (A, B) not stabilisable or (Q, A) not detectable");
+  const Mat Phat = lu.solve(U.bottomLeftCorner(n, n).transpose()).transpose();
+  CareResult r;
+  r.method = "schur";
+  r.P = sigma * (d.cwiseInverse().asDiagonal() * Phat * d.cwiseInverse().asDiagonal());
+  refine_and_finish(pb, r, opt);
+  return r;
+}
+
+CareResult slicot_sb02od(const CareProblem& pb, const CareOptions& opt) {
+  const int n = static_cast<int>(pb.A.rows());
+  const int m = static_cast<int>(pb.B.cols());
+  const int p = 0, ldl = 1;
+  const int lds = 2 * n + m, ldu = 2 * n;
+  Mat A = pb.A, B = pb.B, Q = pb.Q, R = pb.R;
+  double L_dummy = 0, rcond = 0, tol = 0;
+  Mat X(n, n), S(lds, lds), T(lds, 2 * n), U(ldu, 2 * n);
+  std::vector<double> alfar(2 * n), alfai(2 * n), beta(2 * n);
+  std::vector<int> iwork(std::max({1, m, 2 * n}));
+  const int ldwork = std::max({7 * (2 * n + 1) + 16, 16 * n, 2 * n + m, 3 * m, 64 * lds});
+  std::vector<double> dwork(ldwork);
+  std::vector<int> bwork(2 * n);
+  int info = 0;
+  sb02od_("C", "B", "N", "U", "Z", "S", &n, &m, &p, A.data(), &n, B.data(), &n, Q.data(), &n,
+          R.data(), &m, &L_dummy, &ldl, &rcond, X.data(), &n, alfar.data(), alfai.data(),
+          beta.data(), S.data(), &lds, T.data(), &lds, U.data(), &ldu, &tol, iwork.data(),
+          dwork.data(), &ldwork, bwork.data(), &info, 1, 1, 1, 1, 1, 1);
+  const std::string method = "slicot-sb02od";
+  switch (info) {
+    case 0:
+      break;
+    case 1:
+      return failed(method, SolveStatus::not_stabilising, "the extended matrix pencil is singular");
+    case 2:
+      return failed(method, SolveStatus::no_convergence, "the QZ algorithm failed");
+    case 3:
+    case 4:
+      return failed(method, SolveStatus::not_stabilising,
+                    "reordering the generalized eigenvalues failed (eigenvalues too close to the "
+                    "imaginary axis)");
+    case 5:
+      return failed(method, SolveStatus::not_stabilising,
+                    "the stable deflating subspace does not have dimension n: (A, B) not "
+                    "stabilisable or (Q, A) not detectable");
+    case 6:
+      return failed(method, SolveStatus::not_stabilising,
+                    "singular U11 (rcond " + num(rcond) +
+                        "): (A, B) not stabilisable or (Q, A) not detectable");
+    default:
+      return failed(method, SolveStatus::invalid_input,
+                    "SB02OD rejected argument " + std::to_string(-info));
+  }
+  CareResult r;
+  r.method = method;
+  r.P = X;
+  refine_and_finish(pb, r, opt);
+  return r;
+}
+
+// Stabilising beats not stabilising; then the smaller residual.
+const CareResult& better(const CareResult& a, const CareResult& b) {
+  if (a.P.size() == 0) return b;
+  if (b.P.size() == 0) return a;
+  if (a.stabilising != b.stabilising) return a.stabilising ? a : b;
+  return b.residual < a.residual ? b : a;
+}
+
+}  // namespace
+
+const char* to_string(SolveStatus s) {
+  switch (s) {
+    case SolveStatus::ok:
+      return "ok";
+    case SolveStatus::invalid_input:
+      return "invalid_input";
+    case SolveStatus::not_stabilising:
+      return "not_stabilising";
+    case SolveStatus::no_convergence:
+      return "no_convergence";
+    case SolveStatus::inaccurate:
+      return "inaccurate";
+  }
+  return "unknown";
+}
+
+bool is_hurwitz(const Mat& A_cl) {
+  return A_cl.size() > 0 && A_cl.allFinite() &&
+         max_real_part(A_cl) < -1e3 * kEps * A_cl.norm();
+}
+
+double care_residual(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat& P) {
+  const Eigen::LLT<Mat> llt(R);
+  const Mat W = llt.matrixL().solve(B.transpose());
+  return residual_g(A, W.transpose() * W, Q, P);
+}
+
+CareResult solve_care(const Mat& A, const Mat& B, const Mat& Q, const Mat& R,
+                      const CareOptions& opt) {
+  if (const std::string why = validate(A, B, Q, R); !why.empty()) {
+    CareResult r;
+    r.status = SolveStatus::invalid_input;
+    r.message = why;
+    return r;
+  }
+  CareProblem pb{A, B, 0.5 * (Q + Q.transpose()), 0.5 * (R + R.transpose()), {}, {}};
+  pb.R_llt.compute(pb.R);
+  const Mat W = pb.R_llt.matrixL().solve(B.transpose());  // L^-1 B'
+  pb.G = W.transpose() * W;                                // B R^-1 B', symmetric by construction
+
+  switch (opt.method) {
+    case CareMethod::schur_newton:
+      return schur_newton(pb, opt);
+    case CareMethod::slicot:
+      return slicot_sb02od(pb, opt);
+    case CareMethod::automatic:
+      break;
+  }
+  CareResult first = schur_newton(pb, opt);
+  if (first.ok()) return first;
+  CareResult second = slicot_sb02od(pb, opt);
+  if (second.ok()) return second;
+  CareResult best = better(first, second);
+  best.message = first.message + "; " + second.message;
+  return best;
+}
+
+Mat solve_lyapunov(const Mat& A, const Mat& Q) {
+  if (A.rows() != A.cols() || A.rows() < 1)
+    throw std::invalid_argument("solve_lyapunov: A must be square and non-empty (got " + dims(A) +
+                                ")");
+  if (Q.rows() != A.rows() || Q.cols() != A.cols())
+    throw std::invalid_argument("solve_lyapunov: Q must be " + dims(A) + " (got " + dims(Q) +
+                                ")");
+  if (!A.allFinite() || !Q.allFinite())
+    throw std::invalid_argument("solve_lyapunov: non-finite entries");
+  if (!symmetric(Q)) throw std::invalid_argument("solve_lyapunov: Q must be symmetric");
+  Mat X;
+  std::string why;
+  const Mat C = -0.5 * (Q + Q.transpose());
+  if (!lyapunov_solve(A, C, X, &why)) throw std::runtime_error("solve_lyapunov: " + why);
+  return X;
+}
+
+}  // namespace phrisim

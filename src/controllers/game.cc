@@ -1,0 +1,99 @@
+#include "controllers/game.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace phrisim {
+namespace {
+
+std::string dims(const Mat& M) {
+  return std::to_string(M.rows()) + "x" + std::to_string(M.cols());
+}
+
+void require_size(const Mat& M, Eigen::Index rows, Eigen::Index cols, const std::string& name) {
+  if (M.rows() != rows || M.cols() != cols)
+    throw std::invalid_argument(name + " must be " + std::to_string(rows) + "x" +
+                                std::to_string(cols) + " (got " + dims(M) + ")");
+  if (!M.allFinite()) throw std::invalid_argument(name + " has non-finite entries");
+}
+
+// Optional weights: empty means zero.
+Mat or_zero(const Mat& M, Eigen::Index rows, Eigen::Index cols) {
+  return M.size() == 0 ? Mat::Zero(rows, cols) : M;
+}
+
+}  // namespace
+
+const char* to_string(ControllerType t) {
+  switch (t) {
+    case ControllerType::cgt:
+      return "cgt";
+    case ControllerType::lqr:
+      return "lqr";
+    case ControllerType::ncgt:
+      return "ncgt";
+  }
+  return "unknown";
+}
+
+Game make_game(const Plant& plant, const Weights& w, const Vec& ref_h, const Vec& ref_r) {
+  const auto n = plant.M.rows();
+  if (n < 1 || n > 6)
+    throw std::invalid_argument("plant.M must be n x n with 1 <= n <= 6 (got " + dims(plant.M) +
+                                ")");
+  require_size(plant.M, n, n, "plant.M");
+  require_size(plant.D, n, n, "plant.D");
+  require_size(plant.K, n, n, "plant.K");
+  const Eigen::LLT<Mat> M_llt(plant.M);
+  if ((plant.M - plant.M.transpose()).norm() > 1e-12 * plant.M.norm() ||
+      M_llt.info() != Eigen::Success)
+    throw std::invalid_argument("plant.M must be symmetric positive definite");
+  const auto ns = 2 * n;
+  Game g;
+  g.w = w;
+  g.w.Qhh = or_zero(w.Qhh, ns, ns);
+  g.w.Qhr = or_zero(w.Qhr, ns, ns);
+  g.w.Qrh = or_zero(w.Qrh, ns, ns);
+  g.w.Qrr = or_zero(w.Qrr, ns, ns);
+  g.w.Rhr = or_zero(w.Rhr, n, n);
+  g.w.Rrh = or_zero(w.Rrh, n, n);
+  require_size(g.w.Qhh, ns, ns, "weights.Qhh");
+  require_size(g.w.Qhr, ns, ns, "weights.Qhr");
+  require_size(g.w.Qrh, ns, ns, "weights.Qrh");
+  require_size(g.w.Qrr, ns, ns, "weights.Qrr");
+  require_size(w.Rh, n, n, "weights.Rh");
+  require_size(w.Rr, n, n, "weights.Rr");
+  require_size(g.w.Rhr, n, n, "weights.Rhr");
+  require_size(g.w.Rrh, n, n, "weights.Rrh");
+  if (ref_h.size() != ns)
+    throw std::invalid_argument("ref_h must have " + std::to_string(ns) + " entries (got " +
+                                std::to_string(ref_h.size()) + ")");
+  if (ref_r.size() != ns)
+    throw std::invalid_argument("ref_r must have " + std::to_string(ns) + " entries (got " +
+                                std::to_string(ref_r.size()) + ")");
+  if (!ref_h.allFinite() || !ref_r.allFinite())
+    throw std::invalid_argument("references have non-finite entries");
+
+  const Mat Minv = M_llt.solve(Mat::Identity(n, n));
+  g.A = Mat::Zero(ns, ns);
+  g.A.topRightCorner(n, n).setIdentity();
+  g.A.bottomLeftCorner(n, n) = -Minv * plant.K;
+  g.A.bottomRightCorner(n, n) = -Minv * plant.D;
+  g.Bh = Mat::Zero(ns, n);
+  g.Bh.bottomRows(n) = Minv;
+  g.Br = g.Bh;
+  g.ref_h = ref_h;
+  g.ref_r = ref_r;
+  return g;
+}
+
+CombinedWeights combine_weights(const Weights& w, double alpha) {
+  const auto ns = std::max({w.Qhh.rows(), w.Qhr.rows(), w.Qrh.rows(), w.Qrr.rows()});
+  CombinedWeights c;
+  c.Q_h = alpha * or_zero(w.Qhh, ns, ns) + (1 - alpha) * or_zero(w.Qrh, ns, ns);
+  c.Q_r = alpha * or_zero(w.Qhr, ns, ns) + (1 - alpha) * or_zero(w.Qrr, ns, ns);
+  c.Q_gt = c.Q_h + c.Q_r;
+  return c;
+}
+
+}  // namespace phrisim

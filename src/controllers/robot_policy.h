@@ -1,0 +1,51 @@
+// The robot's controller as the loop runs it: fixed gains, or gains that follow a time-varying
+// alpha / switch between games (role arbitration). Eigen only: it sees states and efforts.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "controllers/controllers.h"
+
+namespace phrisim {
+
+struct SwitchEvent {
+  double t;  // first sample under the new controller
+  ControllerType from, to;
+};
+
+class RobotPolicy {
+ public:
+  virtual ~RobotPolicy() = default;
+  // Called once per step k at t_k = k dt, before the efforts, with the state the robot measures
+  // and the human's applied effort of the previous step (zero at k = 0).
+  virtual void update(long k, double t, const Vec& z, const Vec& u_h_prev) = 0;
+  // The robot's effort over [t_k, t_k + dt).
+  virtual Vec effort(const Vec& z) const = 0;
+  // The gains of the game in force now (the ideal human and the nominal effort follow them).
+  virtual const ControllerGains& gains() const = 0;
+  // True when gains() changed in the last update() (the human is then told).
+  virtual bool gains_changed() const = 0;
+  virtual double alpha() const = 0;
+  virtual int active() const = 0;  // 0 cgt, 1 lqr, 2 ncgt
+  virtual std::vector<SwitchEvent> switches() const { return {}; }
+  // True when the gains never change: the closed loop may then be solved in closed form.
+  virtual bool fixed() const = 0;
+};
+
+// Constant gains: u_r = -K_r (z - s_r).
+class FixedPolicy : public RobotPolicy {
+ public:
+  explicit FixedPolicy(ControllerGains g) : g_(std::move(g)) {}
+  void update(long, double, const Vec&, const Vec&) override {}
+  Vec effort(const Vec& z) const override { return g_.u_r(z); }
+  const ControllerGains& gains() const override { return g_; }
+  bool gains_changed() const override { return false; }
+  double alpha() const override { return g_.alpha; }
+  int active() const override { return static_cast<int>(g_.type); }
+  bool fixed() const override { return true; }
+
+ private:
+  ControllerGains g_;
+};
+
+}  // namespace phrisim

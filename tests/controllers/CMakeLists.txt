@@ -1,0 +1,2 @@
+phrisim_test(test_controllers test_care.cc test_games.cc test_costs.cc)
+target_link_libraries(test_controllers PRIVATE phrisim_controllers)
