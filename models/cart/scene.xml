@@ -26,10 +26,10 @@
     <geom name="rail" type="box" pos="0.5 0 0.03" size="1.2 0.03 0.03" material="rail"/>
     <geom name="stop_low" type="box" pos="-0.72 0 0.08" size="0.02 0.06 0.08" material="rail"/>
     <geom name="stop_high" type="box" pos="1.72 0 0.08" size="0.02 0.06 0.08" material="rail"/>
-    <geom name="post" type="cylinder" fromto="0.5 0.6 0 0.5 0.6 1.05" size="0.015"
+    <geom name="post" type="cylinder" fromto="1.4 0.6 0 1.4 0.6 1.05" size="0.015"
           material="rail"/>
-    <geom name="beacon" type="sphere" pos="0.5 0.6 1.1" size="0.06" material="beacon"/>
-    <camera name="side" pos="0.5 -2.6 0.9" xyaxes="1 0 0 0 0.3 1"/>
+    <geom name="beacon" type="sphere" pos="1.4 0.6 1.1" size="0.06" material="beacon"/>
+    <camera name="side" pos="0.5 -2.1 0.8" xyaxes="1 0 0 0 0.2 1"/>
     <camera name="top" pos="0.5 0 3.2" xyaxes="1 0 0 0 1 0"/>
     <camera name="front" pos="3.2 0 0.9" xyaxes="0 1 0 -0.3 0 1"/>
     <body name="cart" pos="0 0 0.11">

@@ -81,6 +81,8 @@ struct Mp4Encoder::Impl {
     if (!(std::isfinite(s.fps) && s.fps > 0)) {
       throw InputError("video.fps: error: must be a positive number");
     }
+    // libav's default level prints x264's statistics on every run; keep a caller's choice.
+    if (av_log_get_level() == AV_LOG_INFO) av_log_set_level(AV_LOG_ERROR);
     AVFormatContext* f = nullptr;
     check(avformat_alloc_output_context2(&f, nullptr, "mp4", path.c_str()),
           "cannot make an MP4 muxer for " + path.string());

@@ -15,7 +15,8 @@ namespace {
 
 constexpr int kMaxSize = 8192;        // beyond any GL renderbuffer limit we rely on
 constexpr size_t kTraceLength = 90;   // frames of end-effector path kept in the trace
-constexpr double kArrowLength = 0.3;  // m, drawn for the largest force seen so far
+constexpr double kArrowLength = 0.4;  // m, drawn for the largest force seen so far
+constexpr int kFullTextHeight = 360;  // rows: below, a one-line text overlay
 constexpr double kArrowFloor = 1.0;   // N: forces below this never fill the arrow
 
 // Colours: human red, robot blue, shared reference green (nothing yellow: the tests' beacon).
@@ -215,6 +216,9 @@ struct SceneRenderer::Impl {
     mjModel* m = model.get();
     mjData* d = data.get();
     if (setup.pose == RenderSetup::Pose::arm) {
+      if (s.q.empty())
+        throw RunError("video: the sample at t = " + std::to_string(s.t) +
+                       " s has no joint positions to pose the arm");
       if (static_cast<int>(s.q.size()) > m->njnt) {
         throw RunError("video: sample has " + std::to_string(s.q.size()) +
                        " joint positions, the scene " + std::to_string(m->njnt) + " joints");
@@ -291,7 +295,7 @@ struct SceneRenderer::Impl {
     a[2] += z_offset;
     Vec len = f * (kArrowLength / force_scale);
     if (norm(len) < 0.01) return;  // under 1 cm: nothing to draw
-    add_connector(mjGEOM_ARROW, 0.02, a, task_point(a, len), rgba);
+    add_connector(mjGEOM_ARROW, 0.03, a, task_point(a, len), rgba);
   }
 
   void add_overlay_geoms(const Sample& s) {
@@ -316,11 +320,17 @@ struct SceneRenderer::Impl {
   }
 
   void draw_text(const Sample& s) {
-    char labels[256], values[256];
     const char* ctrl = controller_name(s.active);
-    std::snprintf(labels, sizeof labels, "time\ncontroller\nalpha\nhuman force\nrobot effort");
     const double fh = s.f_meas.size() == 1 ? s.f_meas[0] : norm(s.f_meas);
     const double ur = s.u_r.size() == 1 ? s.u_r[0] : norm(s.u_r);
+    char labels[256], values[256];
+    if (setup.height < kFullTextHeight) {
+      // Small pictures: one line, so the text leaves the scene visible.
+      std::snprintf(labels, sizeof labels, "%.2f s  %s  alpha %.2f", s.t, ctrl, s.alpha);
+      mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, labels, nullptr, &rcon->con);
+      return;
+    }
+    std::snprintf(labels, sizeof labels, "time\ncontroller\nalpha\nhuman force\nrobot effort");
     std::snprintf(values, sizeof values, "%.2f s\n%s%s\n%.3f\n%.1f N\n%.1f N", s.t,
                   setup.switching ? "switching: " : "", ctrl, s.alpha, fh, ur);
     mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, labels, values, &rcon->con);

@@ -1,0 +1,349 @@
+// The video pipeline, checked by decoding what it wrote with libavformat/libavcodec.
+#include <dlfcn.h>
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+#include "common/error.h"
+#include "decode.h"
+#include "render/gl_context.h"
+#include "render/video_recorder.h"
+
+namespace phrisim {
+namespace {
+
+namespace fs = std::filesystem;
+using test::decode_file;
+using test::DecodedVideo;
+using test::mean_abs_diff;
+using test::RgbImage;
+
+// MuJoCo 2.2's default error handler waits for Enter: fail loudly instead.
+const bool kMujocoHandlers = [] {
+  mju_user_error = [](const char* msg) {
+    std::fprintf(stderr, "MuJoCo error: %s\n", msg);
+    std::abort();
+  };
+  mju_user_warning = [](const char* msg) { std::fprintf(stderr, "MuJoCo warning: %s\n", msg); };
+  return true;
+}();
+
+fs::path temp_dir() {
+  fs::path d =
+      fs::temp_directory_path() / ("phrisim_test_render_" + std::to_string(::getpid()) + "_" +
+                                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  fs::create_directories(d);
+  return d;
+}
+
+// 1-DOF paper plant, references 1 and 0.5 m, 1 s.
+Scenario cart_scenario(double duration = 1.0) {
+  Scenario sc;
+  sc.plant.M = Mat::Constant(1, 1, 10);
+  sc.plant.D = Mat::Constant(1, 1, 25);
+  sc.plant.K = Mat::Zero(1, 1);
+  sc.task.z0 = Vec::Zero(2);
+  sc.task.ref_h = (Vec(2) << 1.0, 0.0).finished();
+  sc.task.ref_r = (Vec(2) << 0.5, 0.0).finished();
+  sc.sim.engine = "linear";
+  sc.sim.duration = duration;
+  return sc;
+}
+
+VideoSpec small_spec() {
+  VideoSpec v;
+  v.enabled = true;
+  v.width = 240;
+  v.height = 180;
+  v.fps = 30;
+  v.camera = "side";
+  return v;
+}
+
+Sample cart_sample(double t, double x, double force) {
+  Sample s;
+  s.t = t;
+  s.z = (Vec(2) << x, 0.0).finished();
+  s.u_h = Vec::Constant(1, force);
+  s.f_meas = s.u_h;
+  s.u_r = Vec::Constant(1, -0.5 * force);
+  s.alpha = 0.5;
+  return s;
+}
+
+// Records the cart moving from 0 to `travel` m along the rail over the video.
+void record_cart(const fs::path& out, double travel, const VideoSpec& spec = small_spec(),
+                 const fs::path& snapshot = {}, double snapshot_t = 0) {
+  const Scenario sc = cart_scenario();
+  VideoRecorder rec(spec, sc, out, (Vec(2) << 0.75, 0.0).finished(), RecorderOptions{{}, 0});
+  if (!snapshot.empty()) rec.set_snapshot(snapshot_t, snapshot);
+  for (double t : VideoRecorder::frame_times(sc.sim.duration, spec.fps)) {
+    rec.add_frame(cart_sample(t, travel * t / sc.sim.duration, 20.0 * (1.0 - t)));
+  }
+  rec.finish();
+}
+
+// Pixels of the scene's yellow beacon (emissive 1, 0.9, 0): mean row and count.
+std::pair<double, int> beacon_rows(const RgbImage& img) {
+  double rows = 0;
+  int count = 0;
+  for (int y = 0; y < img.height; ++y) {
+    for (int x = 0; x < img.width; ++x) {
+      const uint8_t* p = img.px(x, y);
+      if (p[0] > 200 && p[1] > 170 && p[2] < 100) {
+        rows += y;
+        ++count;
+      }
+    }
+  }
+  return {count ? rows / count : -1, count};
+}
+
+TEST(FrameTimes, CountIsDurationTimesFpsAndAllInsideTheRun) {
+  for (auto [duration, fps] :
+       {std::pair{1.0, 30.0}, {10.0, 30.0}, {1.05, 30.0}, {2.0, 24.0}, {0.5, 29.97}}) {
+    const std::vector<double> t = VideoRecorder::frame_times(duration, fps);
+    EXPECT_EQ(static_cast<long>(t.size()), std::lround(duration * fps)) << duration << " " << fps;
+    EXPECT_EQ(t.front(), 0.0);
+    for (size_t k = 0; k < t.size(); ++k) {
+      EXPECT_DOUBLE_EQ(t[k], k / fps);
+      EXPECT_LT(t[k], duration);
+    }
+  }
+}
+
+class CartVideo : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(fs::temp_directory_path() /
+                        ("phrisim_test_render_cart_" + std::to_string(::getpid())));
+    fs::create_directories(*dir_);
+    record_cart(*dir_ / "moving.mp4", 1.0, small_spec(), *dir_ / "snap.png", 0.5);
+    video_ = new DecodedVideo(decode_file(*dir_ / "moving.mp4"));
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete video_;
+    delete dir_;
+  }
+  static fs::path* dir_;
+  static DecodedVideo* video_;
+};
+fs::path* CartVideo::dir_ = nullptr;
+DecodedVideo* CartVideo::video_ = nullptr;
+
+TEST_F(CartVideo, IsH264Yuv420pOfTheRequestedSize) {
+  EXPECT_EQ(video_->codec, "h264");
+  EXPECT_EQ(video_->pixel_format, "yuv420p");
+  EXPECT_EQ(video_->width, 240);
+  EXPECT_EQ(video_->height, 180);
+  EXPECT_NEAR(video_->frame_rate, 30.0, 1e-9);
+}
+
+TEST_F(CartVideo, FrameCountAndDurationMatchTheRun) {
+  EXPECT_EQ(video_->frames.size(), 30u);  // 1 s x 30 fps
+  EXPECT_NEAR(video_->container_duration, 1.0, 1e-3);
+  EXPECT_NEAR(video_->stream_duration, 1.0, 1e-3);
+  ASSERT_EQ(video_->pts.size(), 30u);
+  for (size_t k = 0; k < video_->pts.size(); ++k) EXPECT_NEAR(video_->pts[k], k / 30.0, 1e-3);
+}
+
+TEST_F(CartVideo, FirstFrameIsNotBlank) {
+  ASSERT_FALSE(video_->frames.empty());
+  EXPECT_GT(test::variance(video_->frames.front()), 100.0);
+}
+
+TEST_F(CartVideo, PictureIsUprightTheBeaconAppearsInTheUpperHalf) {
+  // The beacon (z = 1.1 m) is above the side camera (z = 0.8 m, tilted down): upper half.
+  const auto [row, count] = beacon_rows(video_->frames.front());
+  ASSERT_GE(count, 5) << "beacon not found";
+  EXPECT_LT(row, video_->height / 2.0);
+}
+
+TEST_F(CartVideo, FramesChangeAsTheCartMovesAndLessWhenItStands) {
+  const fs::path still = *dir_ / "still.mp4";
+  record_cart(still, 0.0);
+  const DecodedVideo s = decode_file(still);
+  ASSERT_EQ(s.frames.size(), video_->frames.size());
+  const double moving = mean_abs_diff(video_->frames.front(), video_->frames.back());
+  const double standing = mean_abs_diff(s.frames.front(), s.frames.back());
+  // Standing still, only the overlays (text, arrows) change.
+  EXPECT_GT(moving, 2.0);
+  EXPECT_GT(moving, 3.0 * standing);
+  // And the moving cart changes the picture step by step, not only at the end.
+  EXPECT_GT(mean_abs_diff(video_->frames[0], video_->frames[15]), 1.0);
+  EXPECT_GT(mean_abs_diff(video_->frames[15], video_->frames[29]), 1.0);
+}
+
+TEST_F(CartVideo, SnapshotPngDecodesAndIsTheFrameAtItsTime) {
+  const DecodedVideo png = decode_file(*dir_ / "snap.png");
+  ASSERT_EQ(png.frames.size(), 1u);
+  EXPECT_EQ(png.width, 240);
+  EXPECT_EQ(png.height, 180);
+  const RgbImage& snap = png.frames.front();
+  EXPECT_GT(test::variance(snap), 100.0);
+  // The lossless still is, up to compression, frame 15 (t = 0.5 s): of all decoded frames the
+  // closest to it is frame 15 or a neighbour, never the start or the end.
+  size_t best = 0;
+  double best_diff = 1e9;
+  for (size_t k = 0; k < video_->frames.size(); ++k) {
+    const double d = mean_abs_diff(snap, video_->frames[k]);
+    if (d < best_diff) best_diff = d, best = k;
+  }
+  EXPECT_GE(best, 14u);
+  EXPECT_LE(best, 16u);
+  EXPECT_LT(best_diff, 4.0);
+}
+
+TEST(VideoRecorder, OsmesaPathNeverLoadsLibEgl) {
+  if (gl_loader_backend() == "egl") GTEST_SKIP() << "this process already used EGL";
+  const fs::path dir = temp_dir();
+  VideoSpec spec = small_spec();
+  spec.quality = "fast";
+  Scenario sc = cart_scenario(0.2);
+  VideoRecorder rec(spec, sc, dir / "v.mp4", {}, RecorderOptions{{}, 0});
+  for (double t : VideoRecorder::frame_times(sc.sim.duration, spec.fps))
+    rec.add_frame(cart_sample(t, t, 1));
+  rec.finish();
+  EXPECT_EQ(dlopen("libEGL.so.1", RTLD_NOW | RTLD_NOLOAD), nullptr);
+  fs::remove_all(dir);
+}
+
+TEST(VideoRecorder, EglBackendRendersTheSameScene) {
+  if (gl_loader_backend() == "osmesa") {
+    GTEST_SKIP() << "MuJoCo's GL loader is bound to OSMesa in this process (run under ctest)";
+  }
+  const fs::path dir = temp_dir();
+  VideoSpec spec = small_spec();
+  spec.backend = "egl";
+  record_cart(dir / "egl.mp4", 1.0, spec);
+  const DecodedVideo v = decode_file(dir / "egl.mp4");
+  EXPECT_EQ(v.frames.size(), 30u);
+  EXPECT_GT(test::variance(v.frames.front()), 100.0);
+  const auto [row, count] = beacon_rows(v.frames.front());
+  ASSERT_GE(count, 5);
+  EXPECT_LT(row, v.height / 2.0);
+  fs::remove_all(dir);
+}
+
+TEST(VideoRecorder, AskingForTheOtherBackendAfterOneWasUsedIsARunError) {
+  const fs::path dir = temp_dir();
+  if (gl_loader_backend().empty()) record_cart(dir / "first.mp4", 0.1);  // binds osmesa
+  VideoSpec spec = small_spec();
+  spec.backend = gl_loader_backend() == "osmesa" ? "egl" : "osmesa";
+  try {
+    VideoRecorder rec(spec, cart_scenario(), dir / "second.mp4", {}, RecorderOptions{{}, 0});
+    FAIL() << "expected RunError";
+  } catch (const RunError& e) {
+    EXPECT_NE(std::string(e.what()).find("video.backend " + spec.backend), std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir / "second.mp4"));
+  fs::remove_all(dir);
+}
+
+template <class Error>
+std::string error_of(const VideoSpec& spec, const Scenario& sc = cart_scenario(),
+                     const RecorderOptions& opt = RecorderOptions{{}, 0}) {
+  const fs::path out =
+      fs::temp_directory_path() / ("phrisim_bad_" + std::to_string(::getpid()) + ".mp4");
+  try {
+    VideoRecorder rec(spec, sc, out, {}, opt);
+  } catch (const Error& e) {
+    EXPECT_FALSE(fs::exists(out));
+    return e.what();
+  }
+  ADD_FAILURE() << "no error";
+  return {};
+}
+
+TEST(VideoRecorder, OddSizeIsRejectedWithAClearError) {
+  VideoSpec spec = small_spec();
+  spec.width = 241;
+  EXPECT_NE(error_of<InputError>(spec).find("odd"), std::string::npos);
+  spec = small_spec();
+  spec.height = 181;
+  const std::string e = error_of<InputError>(spec);
+  EXPECT_NE(e.find("240x181"), std::string::npos) << e;
+  EXPECT_NE(e.find("video.width/height"), std::string::npos) << e;
+}
+
+TEST(VideoRecorder, UnknownCameraIsRejectedNamingTheCamerasThereAre) {
+  VideoSpec spec = small_spec();
+  spec.camera = "nope";
+  const std::string e = error_of<InputError>(spec);
+  EXPECT_NE(e.find("video.camera"), std::string::npos) << e;
+  EXPECT_NE(e.find("'nope'"), std::string::npos) << e;
+  for (const char* cam : {"side", "top", "front", "ee", "track"}) {
+    EXPECT_NE(e.find(cam), std::string::npos) << cam << " missing in: " << e;
+  }
+}
+
+TEST(VideoRecorder, UnknownBackendQualityAndBadFpsAreInputErrors) {
+  VideoSpec spec = small_spec();
+  spec.backend = "vulkan";
+  EXPECT_NE(error_of<InputError>(spec).find("video.backend"), std::string::npos);
+  spec = small_spec();
+  spec.quality = "ultra";
+  EXPECT_NE(error_of<InputError>(spec).find("video.quality"), std::string::npos);
+  spec = small_spec();
+  spec.fps = 0;
+  EXPECT_NE(error_of<InputError>(spec).find("video.fps"), std::string::npos);
+}
+
+TEST(VideoRecorder, MissingSceneModelIsARunErrorNamingThePath) {
+  const std::string e = error_of<RunError>(small_spec(), cart_scenario(),
+                                           RecorderOptions{"/nonexistent/scene.xml", 0});
+  EXPECT_NE(e.find("/nonexistent/scene.xml"), std::string::npos) << e;
+}
+
+TEST(VideoRecorder, SnapshotOutsideTheRunIsAnInputError) {
+  const fs::path dir = temp_dir();
+  VideoRecorder rec(small_spec(), cart_scenario(), {}, {}, RecorderOptions{{}, 0});
+  EXPECT_THROW(rec.set_snapshot(1.5, dir / "s.png"), InputError);
+  EXPECT_THROW(rec.set_snapshot(-0.1, dir / "s.png"), InputError);
+  EXPECT_THROW(rec.set_snapshot(NAN, dir / "s.png"), InputError);
+  fs::remove_all(dir);
+}
+
+TEST(VideoRecorder, UnfinishedRecordingLeavesNoFile) {
+  const fs::path dir = temp_dir();
+  {
+    VideoRecorder rec(small_spec(), cart_scenario(), dir / "v.mp4", {}, RecorderOptions{{}, 0});
+    rec.add_frame(cart_sample(0, 0, 1));
+  }
+  EXPECT_TRUE(fs::is_empty(dir));
+  fs::remove_all(dir);
+}
+
+TEST(VideoRecorder, Ur5SceneFilmsTheArmMoving) {
+  const fs::path scene = fs::path(PHRISIM_SOURCE_DIR) / "models" / "ur5" / "scene.xml";
+  if (!fs::exists(scene)) GTEST_SKIP() << "models/ur5/scene.xml not there yet";
+  const fs::path dir = temp_dir();
+  Scenario sc = cart_scenario(0.5);
+  sc.sim.engine = "mujoco";
+  sc.task.ref_h = (Vec(2) << 0.6, 0.0).finished();
+  sc.task.ref_r = (Vec(2) << 0.3, 0.0).finished();
+  VideoSpec spec = small_spec();
+  {
+    VideoRecorder rec(spec, sc, dir / "ur5.mp4", {}, RecorderOptions{{}, 0});
+    for (double t : VideoRecorder::frame_times(sc.sim.duration, spec.fps)) {
+      Sample s = cart_sample(t, 0.6 * t, 10);
+      s.q = {1.2 * t, -1.2, 1.5, -1.9, -1.57, 0.0};  // the shoulder pans
+      rec.add_frame(s);
+    }
+    rec.finish();
+  }
+  const DecodedVideo v = decode_file(dir / "ur5.mp4");
+  EXPECT_EQ(v.frames.size(), 15u);
+  EXPECT_GT(test::variance(v.frames.front()), 100.0);
+  EXPECT_GT(mean_abs_diff(v.frames.front(), v.frames.back()), 2.0);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace phrisim
