@@ -35,7 +35,7 @@ find_library(SLICOT_LIBRARY NAMES slicot REQUIRED)
 
 # Warnings as errors on our own code only (imported targets' headers are SYSTEM).
 function(phrisim_warnings target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror -Wno-maybe-uninitialized)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror -Wno-maybe-uninitialized -Wno-restrict)  # GCC 12 false positives
 endfunction()
 
 # Where the source tree's data live, for running from the build tree.
