@@ -1,27 +1,227 @@
 #include "human_models/human.h"
 
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <string>
+
 #include "common/error.h"
+#include "common/numfmt.h"
+#include "human_models/ioc.h"
 
 namespace phrisim {
 
-// Minimal ideal human; the imperfections come with the human-models work.
-struct Human::Impl {
-  HumanSpec spec;
-  ControllerGains robot;
+namespace {
+
+// Standard normal draws from a 64-bit Mersenne Twister by Box-Muller (portable: the bits of
+// the uniforms do not depend on the standard library's distributions).
+class Gaussian {
+ public:
+  explicit Gaussian(uint64_t seed) : rng_(seed) {}
+  double operator()() {
+    if (have_spare_) {
+      have_spare_ = false;
+      return spare_;
+    }
+    constexpr double k2pow53 = 1.0 / 9007199254740992.0;
+    const double u1 = (static_cast<double>(rng_() >> 11) + 1.0) * k2pow53;  // (0, 1]
+    const double u2 = static_cast<double>(rng_() >> 11) * k2pow53;          // [0, 1)
+    const double r = std::sqrt(-2.0 * std::log(u1));
+    const double a = 2.0 * std::numbers::pi * u2;
+    spare_ = r * std::sin(a);
+    have_spare_ = true;
+    return r * std::cos(a);
+  }
+
+ private:
+  std::mt19937_64 rng_;
+  double spare_ = 0;
+  bool have_spare_ = false;
 };
 
-Human::Human(const HumanSpec& spec, const Game& /*game*/, const ControllerGains& robot,
-             double /*dt*/)
-    : impl_(std::make_unique<Impl>(Impl{spec, robot})) {}
+void check_spec(const HumanSpec& s, double dt) {
+  auto bad = [](const std::string& what) { throw InputError("human: error: " + what); };
+  if (!(dt > 0) || !std::isfinite(dt)) bad("dt must be positive");
+  if (s.model != "ideal" && s.model != "ioc")
+    bad("human.model must be ideal or ioc (got '" + s.model + "')");
+  if (s.model == "ioc" && s.fit.empty()) bad("human.model: ioc needs human.fit");
+  if (!(s.noise.std >= 0) || !std::isfinite(s.noise.std)) bad("human.noise.std must be >= 0");
+  if (s.noise.kind == NoiseSpec::Kind::ou && !(s.noise.tau > 0 && std::isfinite(s.noise.tau)))
+    bad("human.noise.tau must be > 0");
+  if (!(s.delay >= 0) || !std::isfinite(s.delay)) bad("human.delay must be >= 0");
+  if (s.delay / dt > 1e7) bad("human.delay is more than 1e7 steps");
+  if (!(s.lag >= 0) || !std::isfinite(s.lag)) bad("human.lag must be >= 0");
+  if (!(s.saturation > 0)) bad("human.saturation must be > 0");
+  if (!(s.rate_limit > 0)) bad("human.rate_limit must be > 0");
+  if (s.belief.alpha && !(*s.belief.alpha > 0 && *s.belief.alpha < 1))
+    bad("human.belief.alpha must be in (0, 1)");
+}
+
+}  // namespace
+
+struct Human::Impl {
+  HumanSpec spec;
+  Game game;  // the human's own weights (fitted ones for model: ioc)
+  ControllerGains robot;
+  double dt = 0;
+
+  // The law u = -K (z - s) and the game it was solved for.
+  Mat K;
+  Vec s;
+  ControllerType law_type = ControllerType::cgt;
+  double law_alpha = 0;
+
+  int delay = 0;  // steps
+  Mat history;    // 2n x (delay + 1) ring of true states
+  long step = 0;  // calls of effort() so far
+
+  Gaussian gauss;
+  bool noise_on = false, ou = false;
+  double ou_a = 0, ou_b = 0;
+  Vec ou_x;
+
+  bool lag_on = false;
+  double lag_a = 0;
+  Vec lag_y;
+
+  bool rate_on = false;
+  double rate_step = 0;
+  Vec rate_y;
+
+  bool sat_on = false;
+  Vec u;  // work
+
+  explicit Impl(const HumanSpec& sp) : spec(sp), gauss(sp.noise.seed) {}
+
+  ControllerType belief_type() const { return spec.belief.type.value_or(robot.type); }
+  double belief_alpha() const { return spec.belief.alpha.value_or(robot.alpha); }
+  bool plays_robot_game() const {
+    return spec.model == "ideal" && belief_type() == robot.type && belief_alpha() == robot.alpha;
+  }
+
+  void update_law(bool force) {
+    if (plays_robot_game()) {
+      K = robot.K_h;
+      s = robot.s_h;
+      law_type = robot.type;
+      law_alpha = robot.alpha;
+      return;
+    }
+    const ControllerType t = belief_type();
+    const double a = belief_alpha();
+    if (!force && t == law_type && a == law_alpha) return;
+    const ControllerGains own = solve_controller(game, t, a);
+    if (!own.ok())
+      throw RunError(std::string("the human's own ") + to_string(t) + " game (alpha " +
+                     fmt_double(a) + ") cannot be solved: " + own.message);
+    K = own.K_h;
+    s = own.s_h;
+    law_type = t;
+    law_alpha = a;
+  }
+};
+
+Human::Human(const HumanSpec& spec, const Game& game, const ControllerGains& robot, double dt)
+    : impl_(std::make_unique<Impl>(spec)) {
+  check_spec(spec, dt);
+  Impl& m = *impl_;
+  m.game = game;
+  m.robot = robot;
+  m.dt = dt;
+  const int n = game.dof(), ns = game.n_state();
+  if (spec.model == "ioc") {
+    const IocFit fit = read_ioc_fit(spec.fit);
+    if (fit.Rh.rows() != n)
+      throw InputError(SourceLoc{spec.fit, 0, 0}, "the fit has " + std::to_string(fit.Rh.rows()) +
+                                                      " DOF, the scenario " + std::to_string(n));
+    m.game.w.Qhh = fit.Qhh;
+    m.game.w.Rh = fit.Rh;
+  }
+  m.update_law(true);
+
+  m.delay = static_cast<int>(std::lround(spec.delay / dt));
+  m.history = Mat::Zero(ns, m.delay + 1);
+
+  m.noise_on = spec.noise.std > 0;
+  m.ou = spec.noise.kind == NoiseSpec::Kind::ou;
+  if (m.ou) {
+    m.ou_a = std::exp(-dt / spec.noise.tau);
+    m.ou_b = spec.noise.std * std::sqrt(-std::expm1(-2 * dt / spec.noise.tau));
+  }
+  m.ou_x = Vec::Zero(n);
+
+  m.lag_on = spec.lag > 0;
+  m.lag_a = m.lag_on ? std::exp(-dt / spec.lag) : 0.0;
+  m.lag_y = Vec::Zero(n);
+
+  m.rate_on = std::isfinite(spec.rate_limit);
+  m.rate_step = m.rate_on ? spec.rate_limit * dt : 0.0;
+  m.rate_y = Vec::Zero(n);
+
+  m.sat_on = std::isfinite(spec.saturation);
+  m.u = Vec::Zero(n);
+}
+
 Human::~Human() = default;
 Human::Human(Human&&) noexcept = default;
 Human& Human::operator=(Human&&) noexcept = default;
 
-Vec Human::effort(const Vec& z_true) { return nominal(z_true); }
+Vec Human::effort(const Vec& z_true) {
+  Impl& m = *impl_;
+  const long n = m.u.size();
+  // Perceive: the state of step k - d (the initial state before that).
+  if (m.delay == 0) {
+    m.u.noalias() = -m.K * (z_true - m.s);
+  } else {
+    const long slots = m.delay + 1;
+    m.history.col(m.step % slots) = z_true;
+    const long seen = m.step >= m.delay ? (m.step - m.delay) % slots : 0;
+    m.u.noalias() = -m.K * (m.history.col(seen) - m.s);
+  }
+  if (m.noise_on) {
+    const double sd = m.spec.noise.std;
+    if (!m.ou) {
+      for (long i = 0; i < n; ++i) m.u(i) += sd * m.gauss();
+    } else {
+      for (long i = 0; i < n; ++i) {
+        m.ou_x(i) = m.step == 0 ? sd * m.gauss() : m.ou_a * m.ou_x(i) + m.ou_b * m.gauss();
+        m.u(i) += m.ou_x(i);
+      }
+    }
+  }
+  if (m.lag_on) {
+    m.lag_y = m.lag_a * m.lag_y + (1 - m.lag_a) * m.u;
+    m.u = m.lag_y;
+  }
+  if (m.rate_on) {
+    for (long i = 0; i < n; ++i)
+      m.rate_y(i) += std::clamp(m.u(i) - m.rate_y(i), -m.rate_step, m.rate_step);
+    m.u = m.rate_y;
+  }
+  if (m.sat_on) {
+    const double b = m.spec.saturation;
+    for (long i = 0; i < n; ++i) m.u(i) = std::clamp(m.u(i), -b, b);
+  }
+  ++m.step;
+  return m.u;
+}
+
 Vec Human::nominal(const Vec& z_true) const { return impl_->robot.u_h(z_true); }
-void Human::set_robot_gains(const ControllerGains& robot) { impl_->robot = robot; }
-bool Human::is_ideal() const { return true; }
-const Mat& Human::law_gain() const { return impl_->robot.K_h; }
-const Vec& Human::law_setpoint() const { return impl_->robot.s_h; }
+
+void Human::set_robot_gains(const ControllerGains& robot) {
+  impl_->robot = robot;
+  impl_->update_law(false);  // on failure the previous law stays (assigned only on success)
+}
+
+bool Human::is_ideal() const {
+  const Impl& m = *impl_;
+  return m.plays_robot_game() && !m.noise_on && m.delay == 0 && !m.lag_on && !m.rate_on &&
+         !m.sat_on;
+}
+
+const Mat& Human::law_gain() const { return impl_->K; }
+const Vec& Human::law_setpoint() const { return impl_->s; }
+int Human::delay_steps() const { return impl_->delay; }
 
 }  // namespace phrisim

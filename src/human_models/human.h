@@ -13,19 +13,31 @@ class Human {
  public:
   // `game` holds the human's true weights and references; `robot` the robot's controller gains
   // (the ideal human plays its half of that game unless `spec.belief` says otherwise).
-  // Throws RunError when the human's own game cannot be solved.
+  // Throws RunError when the human's own game cannot be solved, InputError for a bad spec or
+  // fit file. model: ioc reads spec.fit (read_ioc_fit) and plays the belief game with the
+  // fitted Qhh, Rh in place of the scenario's.
   Human(const HumanSpec& spec, const Game& game, const ControllerGains& robot, double dt);
   ~Human();
   Human(Human&&) noexcept;
   Human& operator=(Human&&) noexcept;
 
   // The effort applied over [t_k, t_k + dt), given the true state at t_k. Call once per step,
-  // in order (the model has memory: delay line, lag, rate limiter, noise).
+  // in order (the model has memory: delay line, lag, rate limiter, noise). Step k:
+  //   perceived z_{max(k-d,0)} (d = delay_steps()) -> u = -K (z_p - s) -> + noise_k
+  //   -> lag:  y_k = e^{-dt/tau} y_{k-1} + (1 - e^{-dt/tau}) u,  y_{-1} = 0  (the exact lag
+  //      response at t_k + dt to u held over the step: lag -> 0 gives y = u)
+  //   -> rate: r_k = r_{k-1} + clamp(y_k - r_{k-1}, +-rate_limit dt), r_{-1} = 0
+  //   -> saturation: each component clamped to +-saturation.
+  // Noise: white = std * N(0,1) per component and step; OU = exact AR(1)
+  // x_k = e^{-dt/tau} x_{k-1} + std sqrt(1 - e^{-2dt/tau}) w_k, x_0 ~ N(0, std^2). One seeded
+  // std::mt19937_64 (noise.seed) and our own Box-Muller, draws in component order.
   Vec effort(const Vec& z_true);
   // The ideal effort for the robot's game on the true state: -K_h,i (z - s_i).
   Vec nominal(const Vec& z_true) const;
   // The robot moved to another game (arbitration, switching): the nominal follows it, and so
-  // does the law of a human without a fixed belief.
+  // does the law of a human without a fixed belief. When the human's own game must be solved
+  // again (fitted weights, or a belief fixing only type or alpha) and it cannot be, throws
+  // RunError and keeps the previous law.
   void set_robot_gains(const ControllerGains& robot);
   // True when the human is exactly the ideal player (no noise, delay, lag, limits, belief
   // mismatch or fitted gains): the closed loop is then LTI and may be solved in closed form.
@@ -33,6 +45,8 @@ class Human {
   // The gain and set-point of the human's own law: u_law = -K (z - s).
   const Mat& law_gain() const;
   const Vec& law_setpoint() const;
+  // The reaction delay in whole steps: round(delay / dt).
+  int delay_steps() const;
 
  private:
   struct Impl;
