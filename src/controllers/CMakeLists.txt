@@ -6,3 +6,4 @@ target_link_libraries(phrisim_controllers
   PUBLIC phrisim_common Eigen3::Eigen
   PRIVATE ${SLICOT_LIBRARY} PkgConfig::LAPACKE LAPACK::LAPACK gfortran)
 phrisim_warnings(phrisim_controllers)
+include(arbitration.cmake OPTIONAL)

@@ -1,0 +1,264 @@
+#include "controllers/arbitration.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "common/error.h"
+#include "common/numfmt.h"
+
+namespace phrisim {
+namespace {
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// gains_ for `table` at alpha: the complete direct solve where the table holds one, else the
+// interpolated blocks (the solver's by-products left empty).
+void set_gains(const GainTable& table, double alpha, InterpolatedGains& scratch,
+               ControllerGains& out) {
+  if (const ControllerGains* e = table.exact_gains(alpha)) {
+    out = *e;
+    return;
+  }
+  table.eval(alpha, scratch);
+  out.type = table.type();
+  out.alpha = alpha;
+  out.K_h = scratch.K_h;
+  out.K_r = scratch.K_r;
+  out.s_h = scratch.s_h;
+  out.s_r = scratch.s_r;
+  if (table.type() == ControllerType::cgt)
+    out.z_ref = scratch.s_h;
+  else
+    out.z_ref.resize(0);
+  out.P_h.resize(0, 0);
+  out.P_r.resize(0, 0);
+  out.A_cl.resize(0, 0);
+  out.eig_closed_loop.resize(0);
+  out.residual = 0;
+  out.iterations = 0;
+  out.status = SolveStatus::ok;
+  out.message.clear();
+}
+
+const SwitchingSpec& checked(const SwitchingSpec& spec) {
+  if (spec.human_leads == spec.robot_leads)
+    throw InputError(std::string("controller.switching: human_leads and robot_leads are both ") +
+                     to_string(spec.human_leads) + " (nothing to switch)");
+  if (!(spec.threshold - spec.hysteresis > 0 && spec.threshold + spec.hysteresis < 1))
+    throw InputError("controller.switching: threshold +- hysteresis must stay in (0, 1)");
+  if (!(spec.hysteresis >= 0)) throw InputError("controller.switching.hysteresis must be >= 0");
+  if (!(spec.blend >= 0 && std::isfinite(spec.blend)))
+    throw InputError("controller.switching.blend must be >= 0");
+  return spec;
+}
+
+GainTable make_table(const Game& g, ControllerType type, const AlphaSource& s,
+                     const GainTableOptions& opt) {
+  return GainTable(g, type, s.lo(), s.hi(), s.held_values(), opt);
+}
+
+}  // namespace
+
+// ---- AlphaSource ---------------------------------------------------------------------------
+
+AlphaSource AlphaSource::constant(double alpha) {
+  if (!(alpha > 0 && alpha < 1))
+    throw InputError("controller.alpha must be in (0, 1) (got " + num(alpha) + ")");
+  AlphaSource s;
+  s.alpha0_ = s.alpha_ = s.lo_ = s.hi_ = alpha;
+  return s;
+}
+
+AlphaSource AlphaSource::schedule(std::vector<std::pair<double, double>> points) {
+  if (points.empty()) throw InputError("controller.alpha: a schedule needs at least one point");
+  for (size_t i = 0; i < points.size(); ++i) {
+    const auto [t, a] = points[i];
+    if (!std::isfinite(t) || !(a > 0 && a < 1))
+      throw InputError("controller.alpha[" + std::to_string(i) +
+                       "]: expected a finite time and alpha in (0, 1)");
+    if (i > 0 && !(t > points[i - 1].first))
+      throw InputError("controller.alpha[" + std::to_string(i) +
+                       "]: schedule times must increase strictly");
+  }
+  AlphaSource s;
+  s.kind_ = Kind::schedule;
+  s.lo_ = s.hi_ = points.front().second;
+  for (const auto& p : points) {
+    s.lo_ = std::min(s.lo_, p.second);
+    s.hi_ = std::max(s.hi_, p.second);
+  }
+  s.points_ = std::move(points);
+  s.alpha0_ = s.alpha_ = s.update(0, 0.0, Vec());
+  return s;
+}
+
+AlphaSource AlphaSource::force_law(const ArbitrationSpec& law, double alpha0, const Game& g,
+                                   double dt) {
+  if (law.law != "force")
+    throw InputError("controller.arbitration.law: unknown law '" + law.law + "' (expected force)");
+  if (!(law.alpha_min > 0 && law.alpha_max < 1 && law.alpha_min <= law.alpha_max))
+    throw InputError("controller.arbitration: need 0 < alpha_min <= alpha_max < 1 (got " +
+                     num(law.alpha_min) + ", " + num(law.alpha_max) + ")");
+  if (!std::isfinite(law.gain)) throw InputError("controller.arbitration.gain must be finite");
+  if (!(law.rate_limit >= 0)) throw InputError("controller.arbitration.rate_limit must be >= 0");
+  if (!(dt > 0 && std::isfinite(dt))) throw InputError("arbitration: dt must be positive");
+  if (!std::isfinite(alpha0)) throw InputError("controller.alpha must be finite");
+  AlphaSource s;
+  s.kind_ = Kind::force;
+  s.alpha0_ = s.alpha_ = std::clamp(alpha0, law.alpha_min, law.alpha_max);
+  s.lo_ = law.alpha_min;
+  s.hi_ = law.alpha_max;
+  s.gain_ = law.gain;
+  s.rate_limit_ = law.rate_limit;
+  s.dt_ = dt;
+  const int n = g.dof();
+  const Vec d = g.ref_h.head(n) - g.ref_r.head(n);
+  const double norm = d.norm();
+  s.direction_ = norm > 0 ? Vec(d / norm) : Vec(Vec::Zero(n));
+  // A law that cannot move alpha is a constant.
+  if (s.gain_ == 0 || s.rate_limit_ == 0 || norm == 0) s.lo_ = s.hi_ = s.alpha0_;
+  return s;
+}
+
+double AlphaSource::update(long k, double t, const Vec& u_h_prev) {
+  switch (kind_) {
+    case Kind::constant:
+      break;
+    case Kind::schedule: {
+      const auto it = std::upper_bound(points_.begin(), points_.end(), t,
+                                       [](double x, const auto& p) { return x < p.first; });
+      if (it == points_.begin()) {
+        alpha_ = points_.front().second;
+      } else if (it == points_.end()) {
+        alpha_ = points_.back().second;
+      } else {
+        const auto& [t0, a0] = *(it - 1);
+        const auto& [t1, a1] = *it;
+        alpha_ = a0 + (a1 - a0) * ((t - t0) / (t1 - t0));
+        alpha_ = std::clamp(alpha_, std::min(a0, a1), std::max(a0, a1));  // rounding
+      }
+      break;
+    }
+    case Kind::force: {
+      if (k == 0) {
+        alpha_ = alpha0_;
+        break;
+      }
+      if (lo_ == hi_) break;
+      const double rate = std::clamp(gain_ * direction_.dot(u_h_prev), -rate_limit_, rate_limit_);
+      if (std::isfinite(rate)) alpha_ = std::clamp(alpha_ + dt_ * rate, lo_, hi_);
+      break;
+    }
+  }
+  return alpha_;
+}
+
+std::vector<double> AlphaSource::held_values() const {
+  std::vector<double> v{alpha0_};
+  if (kind_ == Kind::schedule)
+    for (const auto& p : points_) v.push_back(p.second);
+  if (kind_ == Kind::force && lo_ < hi_) {
+    v.push_back(lo_);
+    v.push_back(hi_);
+  }
+  return v;
+}
+
+// ---- ArbitratedPolicy ----------------------------------------------------------------------
+
+ArbitratedPolicy::ArbitratedPolicy(const Game& g, ControllerType type, AlphaSource alpha,
+                                   const GainTableOptions& opt)
+    : source_(std::move(alpha)), table_(make_table(g, type, source_, opt)) {
+  set_gains(table_, source_.initial(), scratch_, gains_);
+}
+
+void ArbitratedPolicy::update(long k, double t, const Vec&, const Vec& u_h_prev) {
+  const double a = source_.update(k, t, u_h_prev);
+  changed_ = a != gains_.alpha;
+  if (changed_) set_gains(table_, a, scratch_, gains_);
+}
+
+Vec ArbitratedPolicy::effort(const Vec& z) const { return gains_.u_r(z); }
+
+// ---- SwitchingPolicy -----------------------------------------------------------------------
+
+SwitchingPolicy::SwitchingPolicy(const Game& g, const SwitchingSpec& spec, AlphaSource alpha,
+                                 const GainTableOptions& opt)
+    : spec_(checked(spec)),
+      source_(std::move(alpha)),
+      human_table_(make_table(g, spec.human_leads, source_, opt)),
+      robot_table_(make_table(g, spec.robot_leads, source_, opt)) {
+  human_leads_at_start_ = human_leads_ = source_.initial() >= spec.threshold;
+  set_gains(table_of(human_leads_), source_.initial(), scratch_, gains_);
+}
+
+void SwitchingPolicy::update(long k, double t, const Vec&, const Vec& u_h_prev) {
+  const double a = source_.update(k, t, u_h_prev);
+  bool switched = false;
+  if (k == 0) {
+    switched = human_leads_ != human_leads_at_start_;
+    human_leads_ = human_leads_at_start_;
+    weight_at_switch_ = weight_now_ = 0;
+    switches_.clear();
+  } else if (human_leads_ ? a <= spec_.threshold - spec_.hysteresis
+                          : a >= spec_.threshold + spec_.hysteresis) {
+    const ControllerType from = active_type();
+    human_leads_ = !human_leads_;
+    switches_.push_back({t, from, active_type()});
+    // The outgoing controller keeps the share of the effort it has now; that share then falls
+    // linearly to zero over `blend` (a switch mid-blend stays continuous).
+    weight_at_switch_ = 1 - weight_now_;
+    switch_t_ = t;
+    switched = true;
+  }
+  weight_now_ =
+      spec_.blend > 0 ? weight_at_switch_ * std::max(0.0, 1 - (t - switch_t_) / spec_.blend) : 0.0;
+  if (weight_now_ <= 0) weight_at_switch_ = weight_now_ = 0;
+  changed_ = switched || a != gains_.alpha;
+  if (changed_) set_gains(table_of(human_leads_), a, scratch_, gains_);
+  if (weight_now_ > 0) table_of(!human_leads_).eval_robot(a, K_prev_, s_prev_);
+}
+
+Vec SwitchingPolicy::effort(const Vec& z) const {
+  if (weight_now_ <= 0) return gains_.u_r(z);
+  return (1 - weight_now_) * gains_.u_r(z) - weight_now_ * (K_prev_ * (z - s_prev_));
+}
+
+// ---- factory -------------------------------------------------------------------------------
+
+AlphaSource alpha_source(const ControllerSpec& c, const Game& g, double dt) {
+  if (c.arbitration.enabled) {
+    if (!c.alpha_schedule.empty())
+      throw InputError(
+          "controller.arbitration starts from a number controller.alpha, not a schedule");
+    return AlphaSource::force_law(c.arbitration, c.alpha, g, dt);
+  }
+  if (!c.alpha_schedule.empty()) return AlphaSource::schedule(c.alpha_schedule);
+  return AlphaSource::constant(c.alpha);
+}
+
+std::unique_ptr<RobotPolicy> make_robot_policy(const Scenario& sc, const Game& g,
+                                               const GainTableOptions& opt) {
+  const ControllerSpec& c = sc.controller;
+  AlphaSource src = alpha_source(c, g, sc.sim.dt);
+  if (src.is_constant()) {
+    const double a = src.initial();
+    const ControllerType type = !c.switching                   ? c.type
+                                : a >= c.switch_spec.threshold ? c.switch_spec.human_leads
+                                                               : c.switch_spec.robot_leads;
+    ControllerGains gains = solve_controller(g, type, a);
+    if (!gains.ok())
+      throw RunError(std::string(to_string(type)) + " controller (alpha " + fmt_double(a) +
+                     "): " + to_string(gains.status) + ": " + gains.message);
+    return std::make_unique<FixedPolicy>(std::move(gains));
+  }
+  if (c.switching) return std::make_unique<SwitchingPolicy>(g, c.switch_spec, std::move(src), opt);
+  return std::make_unique<ArbitratedPolicy>(g, c.type, std::move(src), opt);
+}
+
+}  // namespace phrisim

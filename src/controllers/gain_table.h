@@ -1,0 +1,84 @@
+// Gains of one controller type precomputed on an alpha grid and interpolated, so that a policy
+// whose alpha moves every step never solves a Riccati equation in the loop.
+#pragma once
+#include <vector>
+
+#include "controllers/controllers.h"
+
+namespace phrisim {
+
+// Where the nodes sit in [lo, hi] and how values between them are made.
+enum class GainGrid {
+  uniform,    // equal steps in alpha
+  chebyshev,  // Chebyshev points of the second kind (clustered at the ends)
+};
+enum class GainInterp {
+  linear,       // between the two neighbouring nodes
+  cubic,        // Lagrange cubic through the four nearest nodes (local, C0)
+  barycentric,  // the global polynomial through every node (chebyshev grid only)
+};
+
+struct GainTableOptions {
+  GainGrid grid = GainGrid::uniform;
+  GainInterp interp = GainInterp::cubic;
+  // Node spacing of the uniform grid (the range is cut into ceil((hi - lo) / step) equal
+  // steps), or the number of Chebyshev nodes.
+  double step = 0.01;
+  int chebyshev_nodes = 33;
+};
+
+// The interpolated quantities of one controller: efforts u_i = -K_i (z - s_i).
+struct InterpolatedGains {
+  Mat K_h, K_r;  // n x 2n
+  Vec s_h, s_r;  // 2n
+};
+
+class GainTable {
+ public:
+  // Solves `type`'s game at every node of [lo, hi] (0 < lo <= hi < 1) and at every alpha of
+  // `exact` (which must lie in [lo, hi]); at those alphas eval() returns the direct solve
+  // bitwise. lo == hi makes a table of that one alpha. Throws RunError naming the alpha and
+  // the reason when a node cannot be solved, InputError for a bad range or options.
+  GainTable(const Game& g, ControllerType type, double lo, double hi,
+            const std::vector<double>& exact = {}, const GainTableOptions& opt = {});
+
+  // Writes the gains at alpha (clamped to [lo, hi]) into `out`; allocates nothing once `out`
+  // has the right sizes. Returns true when the value is an exact node (a direct solve).
+  bool eval(double alpha, InterpolatedGains& out) const;
+  // Only the robot's half (K_r, s_r): what a blended-out controller needs.
+  void eval_robot(double alpha, Mat& K_r, Vec& s_r) const;
+  // The full direct solve at an exact alpha (a node or one of `exact`), or nullptr.
+  const ControllerGains* exact_gains(double alpha) const;
+
+  ControllerType type() const { return type_; }
+  double lo() const { return lo_; }
+  double hi() const { return hi_; }
+  const std::vector<double>& nodes() const { return nodes_; }
+  int dof() const { return n_; }
+
+ private:
+  // Node weights for alpha: the first node index and up to nodes_.size() weights.
+  int weights(double alpha, double* w) const;
+  void combine(double alpha, double* packed, long rows) const;
+
+  ControllerType type_;
+  GainTableOptions opt_;
+  double lo_, hi_;
+  int n_;
+  std::vector<double> nodes_;           // interpolation nodes, increasing
+  std::vector<double> bary_;            // barycentric weights (barycentric interpolation)
+  Mat data_;                            // packed [K_r(:); s_r; K_h(:); s_h] per node (column)
+  std::vector<ControllerGains> exact_;  // direct solves at the nodes and the `exact` alphas
+  std::vector<double> exact_alpha_;     // sorted, parallel to exact_
+};
+
+// Largest relative error of the table against direct solves at `alphas`: for each alpha,
+// max over K_h, K_r, s_h, s_r of ||interp - direct||_F / max(||direct||_F, tiny).
+struct TableError {
+  double max_rel = 0;
+  double at_alpha = 0;
+  const char* worst = "";  // which quantity
+};
+TableError table_error(const GainTable& t, const Game& g, const std::vector<double>& alphas);
+
+}  // namespace phrisim
