@@ -1,0 +1,3 @@
+# expect: 3:6 plant.D must be positive semidefinite
+plant:
+  D: -1

@@ -1,0 +1,3 @@
+# expect: 3:6 plant.M must be positive definite
+plant:
+  M: 0

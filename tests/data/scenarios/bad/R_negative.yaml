@@ -1,0 +1,3 @@
+# expect: 3:7 weights.Rh must be positive definite
+weights:
+  Rh: -5e-05

@@ -1,0 +1,3 @@
+# expect: 3:7 weights.Rr must be positive definite
+weights:
+  Rr: 0

@@ -1,0 +1,3 @@
+# expect: 3:8 weights.Rhr must be positive semidefinite
+weights:
+  Rhr: -1

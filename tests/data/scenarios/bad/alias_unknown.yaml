@@ -1,0 +1,2 @@
+# expect: 2:14 anchor is not defined
+description: *nothing

@@ -1,0 +1,3 @@
+# expect: 3:10 controller.arbitration
+controller:
+  alpha: {law: force}

@@ -1,0 +1,3 @@
+# expect: 3:10 controller.alpha must be in (0, 1)
+controller:
+  alpha: 0

@@ -1,0 +1,3 @@
+# expect: 3:22 unknown value 'voice' (expected one of: force)
+controller:
+  arbitration: {law: voice}

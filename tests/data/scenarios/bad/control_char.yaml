@@ -1,0 +1,2 @@
+# expect: 2:8 control character 0x01
+name: ab

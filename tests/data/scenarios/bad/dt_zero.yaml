@@ -1,0 +1,3 @@
+# expect: 3:7 sim.dt must be > 0
+sim:
+  dt: 0

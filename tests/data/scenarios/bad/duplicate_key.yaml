@@ -1,0 +1,4 @@
+# expect: 4:3 duplicate key 'M'
+plant:
+  M: 10
+  M: 20

@@ -1,0 +1,2 @@
+# expect: 2:7 name must not be empty
+name: ""

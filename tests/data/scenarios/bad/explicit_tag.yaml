@@ -1,0 +1,3 @@
+# expect: 3:7 explicit YAML tags
+sim:
+  dt: !!float 0.001

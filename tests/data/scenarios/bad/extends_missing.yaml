@@ -1,0 +1,3 @@
+# expect: 2:10 cannot read base file
+extends: not_here.yaml
+name: x

@@ -1,0 +1,3 @@
+# expect: 3:10 expected one of: ideal, ioc
+human:
+  model: robot

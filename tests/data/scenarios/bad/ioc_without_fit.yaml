@@ -1,0 +1,3 @@
+# expect: 3:10 needs human.fit
+human:
+  model: ioc

@@ -1,0 +1,3 @@
+# expect: 3:8 an empty list
+weights:
+  Qhh: []

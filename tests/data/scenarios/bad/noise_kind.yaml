@@ -1,0 +1,3 @@
+# expect: 3:17 expected one of: white, ou
+human:
+  noise: {kind: pink}

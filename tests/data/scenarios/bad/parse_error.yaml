@@ -1,0 +1,3 @@
+# expect: ?:? invalid YAML
+plant: [1, 2
+sim: 3

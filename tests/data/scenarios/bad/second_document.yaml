@@ -1,0 +1,4 @@
+# expect: 3:1 second YAML document
+name: a
+---
+name: b

@@ -1,0 +1,3 @@
+# expect: 3:9 expected one of: x, y, z
+sim:
+  axis: w

@@ -1,0 +1,4 @@
+# expect: 4:7 at most 1e8
+sim:
+  duration: 1000
+  dt: 1e-6

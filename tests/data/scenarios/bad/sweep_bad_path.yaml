@@ -1,0 +1,3 @@
+# expect: 3:3 not a dotted key path
+sweep:
+  controller..alpha: [0.1]

@@ -1,0 +1,3 @@
+# expect: 3:21 an empty list
+sweep:
+  controller.alpha: []

@@ -1,0 +1,3 @@
+# expect: 3:3 cannot be swept
+sweep:
+  name: [a, b]

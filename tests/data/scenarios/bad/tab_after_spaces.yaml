@@ -1,0 +1,3 @@
+# expect: 3:3 tab character used for indentation
+plant:
+  	M: 10

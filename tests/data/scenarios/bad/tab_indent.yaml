@@ -1,0 +1,3 @@
+# expect: 3:1 tab character used for indentation
+plant:
+	M: 10

@@ -1,0 +1,3 @@
+# expect: 2:1 expected a map of keys at the top level
+- a
+- b

@@ -1,0 +1,3 @@
+# expect: 3:3 expected one of: dof, M, D, K
+plant:
+  mass: 10

@@ -1,0 +1,3 @@
+# expect: 3:12 expected one of: osmesa, egl
+video:
+  backend: vulkan

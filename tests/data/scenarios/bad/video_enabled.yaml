@@ -1,0 +1,3 @@
+# expect: 3:12 expected true or false
+video:
+  enabled: yes

@@ -1,0 +1,3 @@
+# expect: 3:8 video.fps must be > 0
+video:
+  fps: 0

@@ -1,0 +1,2 @@
+# expect: 2:8 plant: expected a map
+plant: 5

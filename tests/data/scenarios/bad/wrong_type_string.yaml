@@ -1,0 +1,3 @@
+# expect: 3:13 sim.duration: expected a number
+sim:
+  duration: ten

@@ -1,0 +1,5 @@
+extends: child.yaml
+name: grandchild
+controller:
+  type: ncgt
+sweep: {}

@@ -1,0 +1,2 @@
+phrisim_test(test_scenario test_scenario.cc)
+target_link_libraries(test_scenario PRIVATE phrisim_scenario)
