@@ -13,11 +13,12 @@
 namespace phrisim {
 namespace {
 
-constexpr int kMaxSize = 8192;        // beyond any GL renderbuffer limit we rely on
-constexpr size_t kTraceLength = 90;   // frames of end-effector path kept in the trace
-constexpr double kArrowLength = 0.4;  // m, drawn for the largest force seen so far
-constexpr int kFullTextHeight = 360;  // rows: below, a one-line text overlay
-constexpr double kArrowFloor = 1.0;   // N: forces below this never fill the arrow
+constexpr int kMaxSize = 8192;         // beyond any GL renderbuffer limit we rely on
+constexpr size_t kTraceLength = 90;    // frames of end-effector path kept in the trace
+constexpr size_t kTraceSegments = 30;  // line geoms drawn for it
+constexpr double kArrowLength = 0.4;   // m, drawn for the largest force seen so far
+constexpr int kFullTextHeight = 360;   // rows: below, a one-line text overlay
+constexpr double kArrowFloor = 1.0;    // N: forces below this never fill the arrow
 
 // Colours: human red, robot blue, shared reference green (nothing yellow: the tests' beacon).
 constexpr float kHumanRgba[4] = {0.92f, 0.22f, 0.18f, 1.0f};
@@ -300,13 +301,17 @@ struct SceneRenderer::Impl {
 
   void add_overlay_geoms(const Sample& s) {
     const std::array<double, 3> ee = ee_pos();
-    // Trace: the last frames of the path, more transparent the older they are.
+    // Trace: the path over the last frames, more transparent the older it is; at most
+    // kTraceSegments line geoms (each geom costs a draw in every render pass).
     trace.push_back(ee);
     if (trace.size() > kTraceLength) trace.pop_front();
-    for (size_t i = 1; i < trace.size(); ++i) {
-      const float age = static_cast<float>(trace.size() - i) / kTraceLength;
+    const size_t stride = (kTraceLength + kTraceSegments - 1) / kTraceSegments;
+    for (size_t end = trace.size() - 1; end > 0;) {
+      const size_t begin = end >= stride ? end - stride : 0;
+      const float age = static_cast<float>(trace.size() - 1 - end) / kTraceLength;
       const float rgba[4] = {kTraceRgb[0], kTraceRgb[1], kTraceRgb[2], 0.9f * (1.0f - age)};
-      add_connector(mjGEOM_CAPSULE, 0.006, trace[i - 1], trace[i], rgba);
+      add_connector(mjGEOM_LINE, 3, trace[begin], trace[end], rgba);
+      end = begin;
     }
     // Markers for the references on the task axes.
     add_sphere(task_point(ee_start, setup.ref_h), 0.03, kHumanRgba);
