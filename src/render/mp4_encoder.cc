@@ -203,17 +203,29 @@ void write_png(const std::filesystem::path& path, const uint8_t* rgb, int width,
   frame->pts = 0;
   check(avcodec_send_frame(ctx.get(), frame.get()), "snapshot: PNG encoding");
   check(avcodec_send_frame(ctx.get(), nullptr), "snapshot: PNG encoding");
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw RunError("snapshot: cannot write " + path.string());
-  for (;;) {
-    const int ret = avcodec_receive_packet(ctx.get(), packet.get());
-    if (ret == AVERROR(EAGAIN) || ret == AVERROR_EOF) break;
-    check(ret, "snapshot: PNG encoding");
-    out.write(reinterpret_cast<const char*>(packet->data), packet->size);
-    av_packet_unref(packet.get());
+  // Written beside its name and renamed when complete: no half-written PNG under the name.
+  std::filesystem::path tmp = path;
+  tmp += ".partial";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw RunError("snapshot: cannot write " + path.string());
+    for (;;) {
+      const int ret = avcodec_receive_packet(ctx.get(), packet.get());
+      if (ret == AVERROR(EAGAIN) || ret == AVERROR_EOF) break;
+      check(ret, "snapshot: PNG encoding");
+      out.write(reinterpret_cast<const char*>(packet->data), packet->size);
+      av_packet_unref(packet.get());
+    }
+    out.close();
+    if (!out) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw RunError("snapshot: cannot write " + path.string());
+    }
   }
-  out.close();
-  if (!out) throw RunError("snapshot: cannot write " + path.string());
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw RunError("snapshot: cannot write " + path.string() + ": " + ec.message());
 }
 
 }  // namespace phrisim

@@ -32,8 +32,9 @@ void ProgressBar::update(int64_t done) {
   draw(done);
 }
 
-void ProgressBar::finish() {
-  if (!enabled_ || !drawn_) return;
+void ProgressBar::finish(int64_t done) {
+  if (!enabled_) return;
+  draw(done);
   std::fputc('\n', stderr);
   drawn_ = false;
 }

@@ -16,7 +16,7 @@ class ProgressBar {
   ProgressBar& operator=(const ProgressBar&) = delete;
 
   void update(int64_t done);  // redraws at most every 100 ms
-  void finish();              // last redraw and newline
+  void finish(int64_t done);  // final redraw and newline
   bool enabled() const { return enabled_; }
 
   static bool terminal_wants_progress();

@@ -173,8 +173,14 @@ struct VideoRecorder::Impl {
       return;
     }
     tmp = partial_path(out);
-    encoder = std::make_unique<Mp4Encoder>(
-        tmp, EncoderSettings{spec.width, spec.height, spec.fps, spec.quality});
+    try {
+      encoder = std::make_unique<Mp4Encoder>(
+          tmp, EncoderSettings{spec.width, spec.height, spec.fps, spec.quality});
+    } catch (const RunError& e) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw RunError("video: cannot write " + out.string() + " (" + e.what() + ")");
+    }
     codec = encoder->codec_name();
     queue = std::make_unique<FrameQueue>(kQueueFrames, bytes);
     worker = std::thread([this] { encode_loop(); });
@@ -245,8 +251,7 @@ struct VideoRecorder::Impl {
       if (ec) throw RunError("video: cannot write " + out.string() + ": " + ec.message());
     }
     finished = true;
-    progress.update(added);
-    progress.finish();
+    progress.finish(added);
     if (snapshot_wanted && !snapshot_done) {
       throw RunError("snapshot: no frame was added at t = " + std::to_string(snapshot_time) + " s");
     }

@@ -11,6 +11,7 @@
 #include "common/error.h"
 #include "decode.h"
 #include "render/gl_context.h"
+#include "render/progress_bar.h"
 #include "render/video_recorder.h"
 
 namespace phrisim {
@@ -114,6 +115,30 @@ TEST(FrameTimes, CountIsDurationTimesFpsAndAllInsideTheRun) {
       EXPECT_LT(t[k], duration);
     }
   }
+}
+
+TEST(ProgressBar, SilentUnderCiDrawnWhenForced) {
+  ::setenv("CI", "true", 1);
+  EXPECT_FALSE(ProgressBar::terminal_wants_progress());
+  ::testing::internal::CaptureStderr();
+  {
+    ProgressBar off("video", 10, -1);  // decides itself: CI is set
+    off.update(10);
+    off.finish(10);
+  }
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+  ::testing::internal::CaptureStderr();
+  {
+    ProgressBar on("video", 10, 1);
+    on.update(3);
+    on.update(10);  // within 100 ms of the first: not redrawn
+    on.finish(10);
+  }
+  const std::string out = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(out.find("3/10 frames"), std::string::npos) << out;
+  EXPECT_NE(out.find("10/10 frames"), std::string::npos) << out;
+  EXPECT_EQ(out.back(), '\n');
+  ::unsetenv("CI");
 }
 
 class CartVideo : public ::testing::Test {
@@ -299,6 +324,17 @@ TEST(VideoRecorder, MissingSceneModelIsARunErrorNamingThePath) {
   const std::string e = error_of<RunError>(small_spec(), cart_scenario(),
                                            RecorderOptions{"/nonexistent/scene.xml", 0});
   EXPECT_NE(e.find("/nonexistent/scene.xml"), std::string::npos) << e;
+}
+
+TEST(VideoRecorder, UnwritableOutputIsARunErrorNamingThePath) {
+  try {
+    VideoRecorder rec(small_spec(), cart_scenario(), "/nonexistent_dir/v.mp4", {},
+                      RecorderOptions{{}, 0});
+    FAIL() << "expected RunError";
+  } catch (const RunError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot write /nonexistent_dir/v.mp4"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(VideoRecorder, SnapshotOutsideTheRunIsAnInputError) {
