@@ -7,15 +7,10 @@
 #include <string>
 
 #include "common/error.h"
+#include "common/numfmt.h"
 
 namespace phrisim {
 namespace {
-
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
 
 std::vector<double> make_nodes(double lo, double hi, const GainTableOptions& opt) {
   if (lo == hi) return {lo};
@@ -24,6 +19,13 @@ std::vector<double> make_nodes(double lo, double hi, const GainTableOptions& opt
     const long steps = std::max(1L, static_cast<long>(std::ceil((hi - lo) / opt.step - 1e-9)));
     for (long i = 0; i <= steps; ++i)
       x.push_back(lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(steps));
+  } else if (opt.grid == GainGrid::logit) {
+    const double a = std::log(lo / (1 - lo)), b = std::log(hi / (1 - hi));
+    const long steps = std::max(1L, static_cast<long>(std::ceil((b - a) / opt.logit_step - 1e-9)));
+    for (long i = 0; i <= steps; ++i) {
+      const double s = a + (b - a) * static_cast<double>(i) / static_cast<double>(steps);
+      x.push_back(1 / (1 + std::exp(-s)));
+    }
   } else {
     const int m = opt.chebyshev_nodes;
     for (int i = 0; i < m; ++i)
@@ -54,20 +56,25 @@ GainTable::GainTable(const Game& g, ControllerType type, double lo, double hi,
                      const std::vector<double>& exact, const GainTableOptions& opt)
     : type_(type), opt_(opt), lo_(lo), hi_(hi), n_(g.dof()) {
   if (!(lo > 0 && hi < 1 && lo <= hi))
-    throw InputError("gain table: alpha range must satisfy 0 < lo <= hi < 1 (got [" + num(lo) +
-                     ", " + num(hi) + "])");
+    throw InputError("gain table: alpha range must satisfy 0 < lo <= hi < 1 (got [" +
+                     fmt_double(lo) + ", " + fmt_double(hi) + "])");
   if (opt.grid == GainGrid::uniform && !(opt.step > 0 && std::isfinite(opt.step)))
-    throw InputError("gain table: step must be positive (got " + num(opt.step) + ")");
+    throw InputError("gain table: step must be positive (got " + fmt_double(opt.step) + ")");
+  if (opt.grid == GainGrid::logit && !(opt.logit_step > 0 && std::isfinite(opt.logit_step)))
+    throw InputError("gain table: logit_step must be positive (got " + fmt_double(opt.logit_step) +
+                     ")");
   if (opt.grid == GainGrid::chebyshev && opt.chebyshev_nodes < 2)
     throw InputError("gain table: at least 2 Chebyshev nodes are needed");
   if (opt.interp == GainInterp::barycentric && opt.grid != GainGrid::chebyshev)
     throw InputError("gain table: barycentric interpolation needs the Chebyshev grid");
   for (const double a : exact)
     if (!(a >= lo && a <= hi))
-      throw InputError("gain table: exact alpha " + num(a) + " is outside [" + num(lo) + ", " +
-                       num(hi) + "]");
+      throw InputError("gain table: exact alpha " + fmt_double(a) + " is outside [" +
+                       fmt_double(lo) + ", " + fmt_double(hi) + "]");
 
   nodes_ = make_nodes(lo, hi, opt);
+  logit_lo_ = std::log(lo / (1 - lo));
+  logit_hi_ = std::log(hi / (1 - hi));
   if (nodes_.size() > 100000) throw InputError("gain table: more than 1e5 nodes");
   const long ns = 2L * n_, rows = 2 * (n_ * ns + ns);
   data_.resize(rows, static_cast<long>(nodes_.size()));
@@ -79,7 +86,7 @@ GainTable::GainTable(const Game& g, ControllerType type, double lo, double hi,
   for (const double a : all) {
     ControllerGains c = solve_controller(g, type, a);
     if (!c.ok())
-      throw RunError(std::string(to_string(type)) + " controller (alpha " + num(a) +
+      throw RunError(std::string(to_string(type)) + " controller (alpha " + fmt_double(a) +
                      ", a node of the gain table): " + to_string(c.status) + ": " + c.message);
     exact_alpha_.push_back(a);
     exact_.push_back(std::move(c));
@@ -119,6 +126,12 @@ int GainTable::weights(double x, double* w) const {
   int i;
   if (opt_.grid == GainGrid::uniform) {
     i = static_cast<int>((x - lo_) / (hi_ - lo_) * (m - 1));
+  } else if (opt_.grid == GainGrid::logit) {
+    i = static_cast<int>((std::log(x / (1 - x)) - logit_lo_) / (logit_hi_ - logit_lo_) * (m - 1));
+    // Rounding of the node positions: step to the interval that really holds x.
+    i = std::clamp(i, 0, m - 2);
+    if (x < nodes_[i] && i > 0) --i;
+    if (x > nodes_[i + 1] && i < m - 2) ++i;
   } else {
     i = static_cast<int>(std::upper_bound(nodes_.begin(), nodes_.end(), x) - nodes_.begin()) - 1;
   }
@@ -223,7 +236,8 @@ TableError table_error(const GainTable& t, const Game& g, const std::vector<doub
   for (const double a : alphas) {
     const ControllerGains d = solve_controller(g, t.type(), a);
     if (!d.ok())
-      throw RunError("table_error: direct solve failed at alpha " + num(a) + ": " + d.message);
+      throw RunError("table_error: direct solve failed at alpha " + fmt_double(a) + ": " +
+                     d.message);
     t.eval(a, ig);
     const std::pair<double, const char*> e[] = {{rel_diff(ig.K_h, d.K_h), "K_h"},
                                                 {rel_diff(ig.K_r, d.K_r), "K_r"},

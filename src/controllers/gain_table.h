@@ -11,6 +11,8 @@ namespace phrisim {
 enum class GainGrid {
   uniform,    // equal steps in alpha
   chebyshev,  // Chebyshev points of the second kind (clustered at the ends)
+  logit,      // equal steps in log(alpha / (1 - alpha)): the gains' branch points at alpha = 0
+              // and 1 move to infinity, so a local cubic has a near-uniform relative error
 };
 enum class GainInterp {
   linear,       // between the two neighbouring nodes
@@ -21,9 +23,10 @@ enum class GainInterp {
 struct GainTableOptions {
   GainGrid grid = GainGrid::uniform;
   GainInterp interp = GainInterp::cubic;
-  // Node spacing of the uniform grid (the range is cut into ceil((hi - lo) / step) equal
-  // steps), or the number of Chebyshev nodes.
+  // Node spacing of the uniform grid in alpha (the range is cut into ceil((hi - lo) / step)
+  // equal steps) and of the logit grid in logit units; or the number of Chebyshev nodes.
   double step = 0.01;
+  double logit_step = 0.05;
   int chebyshev_nodes = 33;
 };
 
@@ -64,6 +67,7 @@ class GainTable {
   ControllerType type_;
   GainTableOptions opt_;
   double lo_, hi_;
+  double logit_lo_ = 0, logit_hi_ = 0;
   int n_;
   std::vector<double> nodes_;           // interpolation nodes, increasing
   std::vector<double> bary_;            // barycentric weights (barycentric interpolation)

@@ -1,0 +1,2 @@
+phrisim_bench(bench_arbitration bench_arbitration.cc)
+target_link_libraries(bench_arbitration PRIVATE phrisim_sim)

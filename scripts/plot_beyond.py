@@ -1,0 +1,168 @@
+#!/usr/bin/python3
+"""Runs and plots the beyond-the-paper scenarios (scenarios/beyond/, docs/beyond-the-paper.md).
+
+mind_change_*: a human that agrees with the robot (0.3 m) and changes its mind at t = 3 s
+(0.6 m). The loader has no key for a moving human target, so each controller runs in two
+phases with `phrisim run`; phase 2 starts from phase 1's final state and alpha (exact for the
+ideal human). handover_schedule: a scheduled alpha ramp, CGT vs the switching controller.
+
+Usage: scripts/plot_beyond.py [--phrisim build/phrisim] [--out results/beyond]
+Writes OUT/<name>/phase{1,2}/..., OUT/figures/*.png|pdf and prints the table of the report.
+"""
+import argparse
+import csv
+import json
+import os
+import subprocess
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+SCEN = os.path.join(ROOT, "scenarios", "beyond")
+T_SWITCH, PHASE2, NEW_TARGET = 3.0, 5.0, 0.6
+CONTROLLERS = [("cgt", "fixed CGT (alpha 0.2)"), ("ncgt", "fixed NCGT (alpha 0.2)"),
+               ("arbitrated", "arbitrated CGT (force law)"),
+               ("switching", "switching NCGT/CGT (force law)")]
+
+
+def run(phrisim, scenario, out, sets=()):
+    cmd = [phrisim, "run", scenario, "-o", out]
+    for s in sets:
+        cmd += ["--set", s]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.exit("phrisim failed (%d): %s\n%s" % (r.returncode, " ".join(cmd), r.stderr))
+    with open(os.path.join(out, "summary.json")) as f:
+        return json.load(f)
+
+
+def read_csv(path):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    head = rows[0]
+    cols = {h: [float(r[i]) for r in rows[1:]] for i, h in enumerate(head)}
+    return cols
+
+
+def num(x):
+    return "[" + ",".join(repr(float(v)) for v in x) + "]"
+
+
+def mind_change(phrisim, out):
+    results = {}
+    for key, label in CONTROLLERS:
+        scen = os.path.join(SCEN, "mind_change_%s.yaml" % key)
+        d1 = os.path.join(out, "mind_change_" + key, "phase1")
+        d2 = os.path.join(out, "mind_change_" + key, "phase2")
+        s1 = run(phrisim, scen, d1)
+        alpha1 = s1.get("alpha_final", s1["controller"]["alpha"])
+        s2 = run(phrisim, scen, d2, [
+            "task.ref_h=[%r,0]" % NEW_TARGET, "task.z0=" + num(s1["final_state"]),
+            "controller.alpha=%r" % alpha1, "sim.duration=%r" % PHASE2,
+            "metrics.windows=[%r]" % PHASE2])
+        a = read_csv(os.path.join(d1, "trajectory.csv"))
+        b = read_csv(os.path.join(d2, "trajectory.csv"))
+        # Row k's efforts act over [t_k, t_k + dt): phase 1's last row (t = 3) is never applied;
+        # phase 2's first row (same state, new target) replaces it.
+        traj = {}
+        for h in ("t", "x_1", "uh_1", "ur_1"):
+            traj[h] = a[h][:-1] + [T_SWITCH + t if h == "t" else v for t, v in zip(b["t"], b[h])]
+        al1 = a.get("alpha", [s1["controller"]["alpha"]] * len(a["t"]))
+        al2 = b.get("alpha", [s2["controller"]["alpha"]] * len(b["t"]))
+        traj["alpha"] = al1[:-1] + al2
+        c1, c2 = s1["costs"]["3"], s2["costs"]["5"]
+        results[key] = dict(label=label, traj=traj, s2=s2,
+                            J_h=c1["J_h"] + c2["J_h"], J_r=c1["J_r"] + c2["J_r"],
+                            final=s2["final_state"][0],
+                            peak_uh=max(abs(v) for v in traj["uh_1"]),
+                            peak_uh2=max(abs(v) for v in b["uh_1"]),
+                            peak_ur=max(abs(v) for v in traj["ur_1"]),
+                            final_uh=b["uh_1"][-1],
+                            alpha_final=s2.get("alpha_final", al2[-1]),
+                            switches=s2.get("switches", []))
+    fig, ax = plt.subplots(4, 1, figsize=(8, 10), sharex=True)
+    for key, r in results.items():
+        t = r["traj"]["t"]
+        ax[0].plot(t, r["traj"]["x_1"], label=r["label"])
+        ax[1].plot(t, r["traj"]["uh_1"])
+        ax[2].plot(t, r["traj"]["ur_1"])
+        ax[3].plot(t, r["traj"]["alpha"])
+    ax[0].plot([0, T_SWITCH, T_SWITCH, T_SWITCH + PHASE2], [0.3, 0.3, NEW_TARGET, NEW_TARGET],
+               "k:", label="human target")
+    ax[0].axhline(0.3, color="grey", ls="--", lw=0.8, label="robot target")
+    ax[0].set_ylabel("x (m)")
+    ax[0].legend(fontsize=7)
+    ax[1].set_ylabel("u_h (N)")
+    ax[2].set_ylabel("u_r (N)")
+    ax[3].set_ylabel("alpha")
+    ax[3].set_xlabel("t (s)")
+    for a_ in ax:
+        a_.axvline(T_SWITCH, color="k", lw=0.5)
+        a_.grid(alpha=0.3)
+    fig.suptitle("The human changes its mind at t = 3 s (0.3 m -> 0.6 m)")
+    fig.tight_layout()
+    save(fig, out, "mind_change")
+    print("| controller | final x (m) | to human target (m) | J_h (0-8 s) | J_r (0-8 s) | "
+          "peak u_h (N) | peak u_h after 3 s (N) | u_h at 8 s (N) | peak u_r (N) | "
+          "alpha at 8 s | switches |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for key, r in results.items():
+        sw = ", ".join("%s->%s at %.3f s" % (s["from"], s["to"], T_SWITCH + s["t"])
+                       for s in r["switches"]) or "-"
+        print("| %s | %.4f | %.4f | %.4g | %.4g | %.2f | %.2f | %.3g | %.2f | %.3f | %s |" % (
+            r["label"], r["final"], NEW_TARGET - r["final"], r["J_h"], r["J_r"], r["peak_uh"],
+            r["peak_uh2"], r["final_uh"], r["peak_ur"], r["alpha_final"], sw))
+
+
+def handover(phrisim, out):
+    d = os.path.join(out, "handover_schedule")
+    subprocess.run([phrisim, "run", os.path.join(SCEN, "handover_schedule.yaml"), "-o", d],
+                   check=True, capture_output=True)
+    fig, ax = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
+    for folder in sorted(os.listdir(d)):
+        p = os.path.join(d, folder, "trajectory.csv")
+        if not os.path.exists(p):
+            continue
+        c = read_csv(p)
+        ax[0].plot(c["t"], c["x_1"], label=folder)
+        ax[1].plot(c["t"], c["ur_1"])
+        ax[2].plot(c["t"], c.get("alpha", [0] * len(c["t"])))
+        ax[3].plot(c["t"], c.get("active", [0] * len(c["t"])))
+        with open(os.path.join(d, folder, "summary.json")) as f:
+            s = json.load(f)
+        print("%s: final x %.4f, J_h %.4g, switches %s" % (
+            folder, s["final_state"][0], s["costs"]["8"]["J_h"], s.get("switches", [])))
+    ax[0].set_ylabel("x (m)")
+    ax[0].legend(fontsize=7)
+    ax[1].set_ylabel("u_r (N)")
+    ax[2].set_ylabel("alpha")
+    ax[3].set_ylabel("active (0 cgt, 2 ncgt)")
+    ax[3].set_xlabel("t (s)")
+    fig.tight_layout()
+    save(fig, out, "handover_schedule")
+
+
+def save(fig, out, name):
+    d = os.path.join(out, "figures")
+    os.makedirs(d, exist_ok=True)
+    for ext in ("png", "pdf"):
+        fig.savefig(os.path.join(d, "%s.%s" % (name, ext)), dpi=120)
+    plt.close(fig)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--phrisim", default=os.path.join(ROOT, "build", "phrisim"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "results", "beyond"))
+    args = ap.parse_args()
+    mind_change(args.phrisim, args.out)
+    handover(args.phrisim, args.out)
+    print("figures in", os.path.join(args.out, "figures"))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,80 @@
+// Games shared by the arbitration tests and benchmarks: the paper's 1-DOF game and a 6-DOF
+// Cartesian game (position and orientation) with full, coupled 6x6 M, D, K and weights.
+#pragma once
+#include <random>
+
+#include "controllers/game.h"
+#include "scenario/scenario.h"
+
+namespace phrisim::arbtest {
+
+inline Vec vec(std::initializer_list<double> v) {
+  Vec out(static_cast<Eigen::Index>(v.size()));
+  Eigen::Index i = 0;
+  for (double x : v) out(i++) = x;
+  return out;
+}
+
+// Symmetric positive definite: D^1/2 (I + c S) D^1/2 with S a seeded symmetric coupling of
+// unit-size entries and c small enough to keep it well inside the cone.
+inline Mat coupled_spd(const Vec& diag, double coupling, unsigned seed) {
+  const Eigen::Index n = diag.size();
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Mat S = Mat::Zero(n, n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = i + 1; j < n; ++j) S(i, j) = S(j, i) = u(rng);
+  const Mat C = Mat::Identity(n, n) + coupling / static_cast<double>(n) * S;
+  const Vec r = diag.cwiseSqrt();
+  return r.asDiagonal() * C * r.asDiagonal();
+}
+
+inline Scenario paper_scenario() {
+  Scenario sc;
+  sc.plant = {Mat::Constant(1, 1, 10), Mat::Constant(1, 1, 25), Mat::Zero(1, 1)};
+  sc.task.z0 = Vec::Zero(2);
+  sc.task.ref_h = vec({1, 0});
+  sc.task.ref_r = vec({0.5, 0});
+  Weights& w = sc.weights;
+  w.Qhh = vec({1, 1e-4}).asDiagonal();
+  w.Qrr = w.Qhh;
+  w.Qhr = w.Qrh = Mat::Zero(2, 2);
+  w.Rh = w.Rr = Mat::Constant(1, 1, 5e-4);
+  sc.sim.duration = 2;
+  sc.sim.dt = 1e-3;
+  sc.metrics.windows = {2};
+  return sc;
+}
+
+// 6 DOF: x = [p; phi] (m, rad); translational mass 10 kg, rotational inertia 0.5 kg m^2, all
+// matrices fully coupled; the human wants [0.6, 0.1, -0.2] m and a small rotation, the robot
+// [0.3, 0, 0] m and another.
+inline Scenario cartesian6_scenario() {
+  Scenario sc;
+  const Vec m = vec({10, 10, 10, 0.5, 0.5, 0.5});
+  sc.plant.M = coupled_spd(m, 0.3, 1);
+  sc.plant.D = coupled_spd(2.5 * m, 0.3, 2);
+  sc.plant.K = coupled_spd(vec({5, 5, 5, 0.5, 0.5, 0.5}), 0.3, 3);
+  sc.task.z0 = Vec::Zero(12);
+  sc.task.ref_h = Vec::Zero(12);
+  sc.task.ref_h.head(6) = vec({0.6, 0.1, -0.2, 0.1, 0.0, 0.05});
+  sc.task.ref_r = Vec::Zero(12);
+  sc.task.ref_r.head(6) = vec({0.3, 0.0, 0.0, 0.0, 0.05, 0.0});
+  Weights& w = sc.weights;
+  const Vec q = vec({1, 1, 1, 0.5, 0.5, 0.5, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4});
+  w.Qhh = coupled_spd(q, 0.2, 4);
+  w.Qrr = coupled_spd(q, 0.2, 5);
+  w.Qhr = w.Qrh = Mat::Zero(12, 12);
+  w.Rh = coupled_spd(Vec::Constant(6, 5e-4), 0.2, 6);
+  w.Rr = coupled_spd(Vec::Constant(6, 5e-4), 0.2, 7);
+  sc.sim.duration = 2;
+  sc.sim.dt = 1e-3;
+  sc.metrics.windows = {2};
+  return sc;
+}
+
+inline Game game_of(const Scenario& sc) {
+  return make_game(sc.plant, sc.weights, sc.task.ref_h, sc.task.ref_r);
+}
+
+}  // namespace phrisim::arbtest
