@@ -678,9 +678,10 @@ Scenario convert_scenario(const YNode& root, const std::string& source_file,
     V.fps = c.number(*f, "video.fps", Range::positive);
     if (V.fps > 1000) c.fail(f->loc, "video.fps must be in (0, 1000] (got " + f->text + ")");
   }
-  V.camera = c.choice(vid, "camera", "video", "side", {"side", "top", "front", "track"});
+  V.camera =
+      c.choice(vid, "camera", "video", "side", {"side", "top", "front", "ee", "track", "free"});
   V.backend = c.choice(vid, "backend", "video", "osmesa", {"osmesa", "egl"});
-  V.quality = c.choice(vid, "quality", "video", "default", {"default", "low", "high"});
+  V.quality = c.choice(vid, "quality", "video", "default", {"default", "fast", "high"});
   return s;
 }
 

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <unordered_map>
 
 #include "scenario/convert.h"
 #include "scenario/schema.h"
@@ -234,7 +235,12 @@ std::vector<SweepAxis> take_sweep(YNode& root, const Context& ctx) {
       fail_at(ctx, list.loc,
               "sweep." + e.key + ": expected a non-empty list of values, got " +
                   (list.is_seq() ? std::string("an empty list") : kind_name(list)));
+    if (points * static_cast<double>(list.items.size()) > static_cast<double>(kMaxSweepPoints))
+      fail_at(ctx, sweep_loc,
+              "sweep has more than " + std::to_string(kMaxSweepPoints) +
+                  " points (expected at most " + std::to_string(kMaxSweepPoints) + ")");
     SweepAxis axis{e.key, e.key_loc, {}, {}};
+    std::unordered_map<std::string, size_t> seen;
     for (const YNode& item : list.items) {
       const std::string text = flow_text(item);
       if (!safe_folder_part(text))
@@ -242,19 +248,15 @@ std::vector<SweepAxis> take_sweep(YNode& root, const Context& ctx) {
                 "sweep." + e.key + ": value '" + text.substr(0, 40) +
                     "' cannot be part of a folder name (expected no '/', '\\', "
                     "control characters, not '.' or '..', at most 255 bytes)");
-      for (size_t j = 0; j < axis.texts.size(); ++j)
-        if (axis.texts[j] == text)
-          fail_at(ctx, item.loc,
-                  "sweep." + e.key + ": duplicate value '" + text + "' (first at " +
-                      axis.values[j].loc.str() + "; expected distinct values)");
+      auto [it, fresh] = seen.emplace(text, axis.values.size());
+      if (!fresh)
+        fail_at(ctx, item.loc,
+                "sweep." + e.key + ": duplicate value '" + text + "' (first at " +
+                    axis.values[it->second].loc.str() + "; expected distinct values)");
       axis.values.push_back(item);
       axis.texts.push_back(text);
     }
     points *= static_cast<double>(axis.values.size());
-    if (points > static_cast<double>(kMaxSweepPoints))
-      fail_at(ctx, sweep_loc,
-              "sweep has more than " + std::to_string(kMaxSweepPoints) +
-                  " points (expected at most " + std::to_string(kMaxSweepPoints) + ")");
     axes.push_back(std::move(axis));
   }
   return axes;

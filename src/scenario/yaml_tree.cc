@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <map>
 #include <sstream>
+#include <unordered_map>
 
 namespace phrisim::scenario_detail {
 
@@ -163,6 +164,7 @@ class TreeBuilder : public YAML::EventHandler {
     YNode node;
     YAML::anchor_t anchor = 0;
     bool is_map = false;
+    std::unordered_map<std::string, size_t> key_index;  // duplicate detection in O(1)
     bool have_key = false;
     std::string key;
     SourceLoc key_loc;
@@ -227,9 +229,10 @@ class TreeBuilder : public YAML::EventHandler {
                          : n.is_map() ? "a map"
                                       : "a list") +
                         ")");
-      if (const MapEntry* first = top.node.find_entry(n.text))
-        fail(n.loc, "duplicate key '" + n.text + "' (first written at " + first->key_loc.str() +
-                        "; expected each key once)");
+      auto [it, fresh] = top.key_index.emplace(n.text, top.node.entries.size());
+      if (!fresh)
+        fail(n.loc, "duplicate key '" + n.text + "' (first written at " +
+                        top.node.entries[it->second].key_loc.str() + "; expected each key once)");
       top.key = n.text;
       top.key_loc = n.loc;
       top.have_key = true;
@@ -313,11 +316,16 @@ void merge_into(YNode& base, const YNode& over) {
     base = over;
     return;
   }
+  std::unordered_map<std::string, size_t> index;
+  for (size_t i = 0; i < base.entries.size(); ++i) index.emplace(base.entries[i].key, i);
   for (const MapEntry& e : over.entries) {
-    if (YNode* existing = base.find(e.key))
-      merge_into(*existing, e.value);
-    else
+    auto it = index.find(e.key);
+    if (it != index.end()) {
+      merge_into(base.entries[it->second].value, e.value);
+    } else {
+      index.emplace(e.key, base.entries.size());
       base.entries.push_back(e);
+    }
   }
 }
 

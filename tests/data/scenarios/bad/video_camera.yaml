@@ -1,3 +1,3 @@
-# expect: 3:11 expected one of: side, top, front, track
+# expect: 3:11 expected one of: side, top, front, ee, track, free
 video:
   camera: drone
