@@ -147,9 +147,14 @@ void MujocoEngine::read_force() {
   // what remains is the human's force: m (a - g) = F_wrist + F_human.
   const Eigen::Vector3d f_site(d->sensordata + ids_.force_adr);
   const Eigen::Vector3d f_wrist = R_ * f_site;  // R_ is still the orientation the sensor used
-  mjtNum acc[6];
-  mj_objectAcceleration(m_, d, mjOBJ_SITE, ids_.handle_site, acc, 0);
-  const Eigen::Vector3d f_human = ids_.handle_mass * Eigen::Vector3d(acc + 3) - f_wrist;
+  // The handle's acceleration from MuJoCo's com-based cacc/cvel (what mj_objectAcceleration
+  // computes, without its cost in MuJoCo 2.2): a = a_c + alpha x r + omega x (v_c + omega x r).
+  const int b = ids_.handle_body;
+  const Eigen::Vector3d r = pos_ - Eigen::Vector3d(d->subtree_com + 3 * m_->body_rootid[b]);
+  const Eigen::Vector3d omega(d->cvel + 6 * b), v_c(d->cvel + 6 * b + 3);
+  const Eigen::Vector3d alpha(d->cacc + 6 * b), a_c(d->cacc + 6 * b + 3);
+  const Eigen::Vector3d acc = a_c + alpha.cross(r) + omega.cross(v_c + omega.cross(r));
+  const Eigen::Vector3d f_human = ids_.handle_mass * acc - f_wrist;
 
   const double raw = axis_.dot(f_human);
   double f = raw + sensor_.bias;

@@ -1,0 +1,113 @@
+// The UR5 closed loop against bare mj_step on the same model with the same external force.
+// The closed loop runs 5 s episodes (5000 steps at 1 kHz) of the paper's experiment from the
+// start pose; bare mj_step holds the start pose's gravity torques under the same 5 N push and is
+// reset every 0.2 s, before the drifting arm reaches a joint limit (which would add constraint
+// work). Resets are not timed.
+// Report: items_per_second of each (steps/s), their ratio, and steps/s / 1000 = real-time factor.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "controllers/controllers.h"
+#include "sim/mujoco/mujoco_engine.h"
+#include "sim/sample.h"
+
+namespace phrisim {
+namespace {
+
+constexpr long kEpisode = 5000;
+constexpr long kBareEpisode = 200;
+
+Scenario experiment() {
+  Scenario sc;
+  sc.plant = Plant{Mat::Constant(1, 1, 10), Mat::Constant(1, 1, 25), Mat::Zero(1, 1)};
+  sc.task.z0 = Vec::Zero(2);
+  sc.task.ref_h = Vec(2);
+  sc.task.ref_h << 0.6, 0;
+  sc.task.ref_r = Vec(2);
+  sc.task.ref_r << 0.3, 0;
+  Mat Q = Mat::Zero(2, 2);
+  Q.diagonal() << 1, 1e-4;
+  sc.weights = Weights{Q,
+                       Mat::Zero(2, 2),
+                       Mat::Zero(2, 2),
+                       Q,
+                       Mat::Constant(1, 1, 5e-4),
+                       Mat::Constant(1, 1, 5e-4),
+                       Mat(),
+                       Mat()};
+  sc.sim.engine = "mujoco";
+  return sc;
+}
+
+void BM_BareMjStep(benchmark::State& state) {
+  const auto scene = load_ur5_scene();
+  const mjModel* m = scene->model();
+  const Ur5Ids& ids = scene->ids();
+  MjDataPtr d(mj_makeData(m));
+  auto reset = [&] {
+    mj_resetDataKeyframe(m, d.get(), ids.home_key);
+    mj_forward(m, d.get());
+    for (int i = 0; i < m->nu; ++i) d->ctrl[i] = d->qfrc_bias[i];  // hold against gravity
+    d->xfrc_applied[6 * ids.handle_body] = 5.0;                    // the human's push
+  };
+  reset();
+  long k = 0;
+  for (auto _ : state) {
+    mj_step(m, d.get());
+    if (++k == kBareEpisode) {
+      state.PauseTiming();
+      reset();
+      k = 0;
+      state.ResumeTiming();
+    }
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_BareMjStep)->MinTime(2.0);
+
+void BM_ClosedLoopStep(benchmark::State& state) {
+  const auto scene = load_ur5_scene();
+  const Scenario sc = experiment();
+  const Game g = make_game(sc.plant, sc.weights, sc.task.ref_h, sc.task.ref_r);
+  const ControllerGains gains = solve_controller(g, ControllerType::cgt, 0.5);
+  auto engine = std::make_unique<MujocoEngine>(scene, sc);
+  // Samples go to a memory buffer, as the trajectory writer's buffer would hold them.
+  std::vector<double> buffer;
+  buffer.reserve(static_cast<size_t>(kEpisode) * 40);
+  Sample s;
+  long k = 0;
+  for (auto _ : state) {
+    s.t = static_cast<double>(k) * 0.001;
+    s.z = engine->z();
+    s.u_h = gains.u_h(s.z);  // the ideal human
+    s.u_r = gains.u_r(s.z);
+    s.f_meas = engine->f_meas();
+    s.extras.clear();
+    engine->extra_values(s.extras);
+    buffer.push_back(s.t);
+    buffer.insert(buffer.end(), s.z.data(), s.z.data() + s.z.size());
+    buffer.push_back(s.u_h(0));
+    buffer.push_back(s.u_r(0));
+    buffer.push_back(s.f_meas(0));
+    buffer.insert(buffer.end(), s.extras.begin(), s.extras.end());
+    if (!engine->step(s.u_h, s.u_r)) {
+      state.SkipWithError(engine->failure_reason().c_str());
+      break;
+    }
+    if (++k == kEpisode) {
+      state.PauseTiming();
+      engine = std::make_unique<MujocoEngine>(scene, sc);
+      buffer.clear();
+      k = 0;
+      state.ResumeTiming();
+    }
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_ClosedLoopStep)->MinTime(2.0);
+
+}  // namespace
+}  // namespace phrisim
+
+BENCHMARK_MAIN();
