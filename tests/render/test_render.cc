@@ -14,6 +14,10 @@
 #include "render/progress_bar.h"
 #include "render/video_recorder.h"
 
+// Mesa's OSMesa keeps a few small per-thread allocations (from OSMesaMakeCurrent) until exit;
+// they are not ours. Read by LeakSanitizer in the sanitizer build, unused otherwise.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa.so\n"; }
+
 namespace phrisim {
 namespace {
 
