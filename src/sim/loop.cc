@@ -36,6 +36,12 @@ void finish_metrics(LoopResult& r, const std::vector<double>& pos, int n, double
 
 LoopResult run_stepped(const Scenario& sc, const Game& game, const ControllerGains& robot,
                        Human& human, Engine& engine, const LoopOutputs& out) {
+  FixedPolicy policy(robot);
+  return run_stepped(sc, game, policy, human, engine, out);
+}
+
+LoopResult run_stepped(const Scenario& sc, const Game& game, RobotPolicy& robot, Human& human,
+                       Engine& engine, const LoopOutputs& out) {
   const double dt = sc.sim.dt;
   const long steps = whole_steps(sc.sim.duration, dt, "sim.duration");
   const long stride = whole_steps(sc.output_dt(), dt, "sim.output_dt");
@@ -48,14 +54,18 @@ LoopResult run_stepped(const Scenario& sc, const Game& game, const ControllerGai
   std::vector<double> positions;
   positions.reserve(static_cast<size_t>((steps / stride + 1) * n));
   Sample s;
-  s.alpha = robot.alpha;
-  s.active = static_cast<int>(robot.type);
+  Vec u_h_prev = Vec::Zero(n);
   for (long k = 0; k <= steps; ++k) {
     s.t = static_cast<double>(k) * dt;
     s.z = engine.z();
+    robot.update(k, s.t, s.z, u_h_prev);
+    if (robot.gains_changed()) human.set_robot_gains(robot.gains());
+    s.alpha = robot.alpha();
+    s.active = robot.active();
     s.u_h = human.effort(s.z);
     s.u_h_nominal = human.nominal(s.z);
-    s.u_r = robot.u_r(s.z);
+    s.u_r = robot.effort(s.z);
+    u_h_prev = s.u_h;
     s.f_meas = engine.f_meas();
     const bool is_output = k % stride == 0;
     const bool is_frame = next_frame < frames.size() && frames[next_frame] == k;

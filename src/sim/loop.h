@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "controllers/robot_policy.h"
 #include "human_models/human.h"
 #include "scenario/scenario.h"
 #include "sim/engine.h"
@@ -17,8 +18,8 @@ namespace phrisim {
 using SampleSink = std::function<void(const Sample&)>;
 
 struct LoopOutputs {
-  SampleSink on_output;            // every output sample (sim.output_dt), t = 0 .. duration
-  SampleSink on_frame;             // video frames, at the steps nearest to `frame_times`
+  SampleSink on_output;             // every output sample (sim.output_dt), t = 0 .. duration
+  SampleSink on_frame;              // video frames, at the steps nearest to `frame_times`
   std::vector<double> frame_times;  // sorted, in [0, duration]
 };
 
@@ -32,7 +33,10 @@ struct LoopResult {
 // Number of steps of length dt in `duration`; throws InputError when it is not a whole number.
 long whole_steps(double duration, double dt, const char* what);
 
-// Steps `engine` from its current state for sc.sim.duration with the robot's fixed gains.
+// Steps `engine` from its current state for sc.sim.duration; the robot acts through `robot`.
+LoopResult run_stepped(const Scenario& sc, const Game& game, RobotPolicy& robot, Human& human,
+                       Engine& engine, const LoopOutputs& out);
+// The same with constant gains.
 LoopResult run_stepped(const Scenario& sc, const Game& game, const ControllerGains& robot,
                        Human& human, Engine& engine, const LoopOutputs& out);
 

@@ -20,10 +20,10 @@ CostForms cost_forms(const Game& g) {
   Pr.block(0, nz + n, n, n).setIdentity();
   const Mat Zh = offset(g.ref_h), Zr = offset(g.ref_r);
   CostForms f;
-  f.S_h = Zh.transpose() * g.w.Qhh * Zh + Zr.transpose() * g.w.Qhr * Zr +
-          Ph.transpose() * g.w.Rh * Ph;
-  f.S_r = Zh.transpose() * g.w.Qrh * Zh + Zr.transpose() * g.w.Qrr * Zr +
-          Pr.transpose() * g.w.Rr * Pr;
+  f.S_h =
+      Zh.transpose() * g.w.Qhh * Zh + Zr.transpose() * g.w.Qhr * Zr + Ph.transpose() * g.w.Rh * Ph;
+  f.S_r =
+      Zh.transpose() * g.w.Qrh * Zh + Zr.transpose() * g.w.Qrr * Zr + Pr.transpose() * g.w.Rr * Pr;
   return f;
 }
 
@@ -39,8 +39,7 @@ Mat held_effort_dynamics(const Game& g) {
 }
 }  // namespace
 
-StepCostIntegrator::StepCostIntegrator(const Game& g, double dt,
-                                       const std::vector<double>& windows)
+StepCostIntegrator::StepCostIntegrator(const Game& g, double dt, const std::vector<double>& windows)
     : dt_(dt), n_(g.dof()), w_(Vec::Zero(4 * g.dof() + 1)) {
   const CostForms forms = cost_forms(g);
   const Mat F = held_effort_dynamics(g);

@@ -13,7 +13,7 @@ namespace phrisim {
 
 struct TrajectoryColumns {
   int dof = 1;
-  bool alpha_active = false;              // `alpha`, `active` columns (arbitration/switching)
+  bool alpha_active = false;               // `alpha`, `active` columns (arbitration/switching)
   std::vector<std::string> engine_extras;  // Engine::extra_columns()
 };
 

@@ -59,9 +59,7 @@ Game plain_game(const Scenario& sc) {
 
 // Classical RK4 of z' = A z + B_h u_h(z) + B_r u_r(z) with a fine step.
 Vec rk4(const Game& g, const ControllerGains& k, Vec z, double T, int steps) {
-  auto f = [&](const Vec& x) {
-    return Vec(g.A * x + g.Bh * k.u_h(x) + g.Br * k.u_r(x));
-  };
+  auto f = [&](const Vec& x) { return Vec(g.A * x + g.Bh * k.u_h(x) + g.Br * k.u_r(x)); };
   const double h = T / steps;
   for (int i = 0; i < steps; ++i) {
     const Vec k1 = f(z), k2 = f(z + 0.5 * h * k1), k3 = f(z + 0.5 * h * k2), k4 = f(z + h * k3);

@@ -80,10 +80,9 @@ double simpson_cost(const Game& g, const Vec& z0, const Vec& uh, const Vec& ur, 
     w << z0, 1;
     const Vec z = ((F * s).exp() * w).head(2);
     const Vec dzh = z - g.ref_h, dzr = z - g.ref_r;
-    const double rate = human ? dzh.dot(g.w.Qhh * dzh) + dzr.dot(g.w.Qhr * dzr) +
-                                    uh.dot(g.w.Rh * uh)
-                              : dzh.dot(g.w.Qrh * dzh) + dzr.dot(g.w.Qrr * dzr) +
-                                    ur.dot(g.w.Rr * ur);
+    const double rate = human
+                            ? dzh.dot(g.w.Qhh * dzh) + dzr.dot(g.w.Qhr * dzr) + uh.dot(g.w.Rh * uh)
+                            : dzh.dot(g.w.Qrh * dzh) + dzr.dot(g.w.Qrr * dzr) + ur.dot(g.w.Rr * ur);
     sum += rate * (i == 0 || i == N ? 1 : (i % 2 ? 4 : 2));
   }
   return sum * h / N / 3;

@@ -1,0 +1,241 @@
+// phrisim: one binary, subcommands (interface.md). Exit codes: 0 success, 1 the run failed,
+// 2 bad usage or bad scenario.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+
+#include "common/error.h"
+#include "common/numfmt.h"
+#include "human_models/ioc.h"
+#include "runner/runner.h"
+#include "sim/mujoco/mujoco_scene.h"
+
+namespace phrisim {
+namespace {
+namespace fs = std::filesystem;
+
+constexpr int kExitRunFailed = 1;
+constexpr int kExitBadInput = 2;
+
+bool progress_wanted() { return ::isatty(2) && std::getenv("CI") == nullptr; }
+
+std::string matrix_text(const Mat& m) {
+  std::string s = "[";
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    s += i ? ", [" : "[";
+    for (Eigen::Index j = 0; j < m.cols(); ++j) s += (j ? ", " : "") + fmt_double(m(i, j));
+    s += "]";
+  }
+  return s + "]";
+}
+
+int cmd_run(const std::string& file, const std::string& out, const std::vector<std::string>& sets,
+            bool video) {
+  const LoadedScenario sc = load_scenario(file, sets);
+  const fs::path dir = out.empty() ? fs::path("results") / sc.name : fs::path(out);
+  RunOptions opt;
+  opt.video = video;
+  opt.progress = progress_wanted() && sc.points.size() > 1;
+  const auto outcomes = run_scenario(sc, dir, opt);
+  int failed = 0;
+  for (const auto& o : outcomes)
+    if (!o.ok) {
+      ++failed;
+      std::fprintf(stderr, "%s: run failed%s%s: %s\n", file.c_str(), o.folder.empty() ? "" : " at ",
+                   o.folder.c_str(), o.reason.c_str());
+    }
+  std::printf("%s: %zu point(s), %d failed; results in %s\n", file.c_str(), outcomes.size(), failed,
+              dir.string().c_str());
+  return failed ? kExitRunFailed : 0;
+}
+
+int cmd_batch(const std::vector<std::string>& files, const std::string& out) {
+  const fs::path root = out.empty() ? fs::path("results") : fs::path(out);
+  // Validate every file first so a bad one fails before anything runs.
+  std::vector<LoadedScenario> loaded;
+  for (const auto& f : files) loaded.push_back(load_scenario(f));
+  int failed = 0;
+  size_t points = 0;
+  RunOptions opt;
+  opt.progress = progress_wanted();
+  for (const auto& sc : loaded) {
+    const auto outcomes = run_scenario(sc, root / sc.name, opt);
+    points += outcomes.size();
+    for (const auto& o : outcomes)
+      if (!o.ok) {
+        ++failed;
+        std::fprintf(stderr, "%s: point %s failed: %s\n", sc.path.c_str(), o.folder.c_str(),
+                     o.reason.c_str());
+      }
+  }
+  std::printf("batch: %zu point(s), %d failed; results in %s\n", points, failed,
+              root.string().c_str());
+  return failed ? kExitRunFailed : 0;
+}
+
+int cmd_gains(const std::string& file, const std::vector<std::string>& sets, bool as_json) {
+  const LoadedScenario sc = load_scenario(file, sets);
+  nlohmann::json all = nlohmann::json::array();
+  for (const ScenarioPoint& p : sc.points) {
+    const Game game = scenario_game(p.scenario);
+    const ControllerGains g = solve_scenario_gains(p.scenario, game);
+    if (as_json) {
+      if (!sc.has_sweep) {
+        std::cout << controller_json(g).dump(2) << "\n";
+        return 0;
+      }
+      nlohmann::json item;
+      item["folder"] = p.folder;
+      item["controller"] = controller_json(g);
+      all.push_back(item);
+      continue;
+    }
+    if (sc.has_sweep) std::printf("[%s]\n", p.folder.c_str());
+    std::printf("type: %s\nalpha: %s\nK_h: %s\nK_r: %s\n", to_string(g.type),
+                fmt_double(g.alpha).c_str(), matrix_text(g.K_h).c_str(),
+                matrix_text(g.K_r).c_str());
+    if (g.type == ControllerType::cgt)
+      std::printf("z_ref: %s\n", matrix_text(g.z_ref.transpose()).c_str());
+    std::printf("residual: %s\n", fmt_double(g.residual).c_str());
+  }
+  if (as_json) std::cout << all.dump(2) << "\n";
+  return 0;
+}
+
+int cmd_validate(const std::vector<std::string>& files) {
+  for (const auto& f : files) {
+    const LoadedScenario sc = load_scenario(f);
+    std::printf("%s: ok (%zu point%s)\n", f.c_str(), sc.points.size(),
+                sc.points.size() == 1 ? "" : "s");
+  }
+  return 0;
+}
+
+int cmd_ioc(const std::string& csv, const std::string& scenario, const std::string& out) {
+  const LoadedScenario sc = load_scenario(scenario);
+  if (sc.points.size() != 1)
+    throw InputError(scenario + ": error: the IOC scenario must not have a sweep (it has " +
+                     std::to_string(sc.points.size()) + " points)");
+  const IocFit fit = fit_ioc_from_csv(csv, sc.points[0].scenario);
+  const std::string text = ioc_fit_to_yaml(fit);
+  if (out.empty()) {
+    std::fputs(text.c_str(), stdout);
+  } else {
+    write_file_atomic(out, text);
+    std::printf("%s: fit of %s written to %s\n", csv.c_str(), scenario.c_str(), out.c_str());
+  }
+  return 0;
+}
+
+int cmd_render(const std::string& file, const std::string& out,
+               const std::vector<std::string>& sets, double snapshot_t,
+               const std::string& snapshot_png) {
+  const LoadedScenario sc = load_scenario(file, sets);
+  if (sc.points.size() != 1)
+    throw InputError(file + ": error: render takes one point, the file's sweep has " +
+                     std::to_string(sc.points.size()) + " (pin it with --set sweep={})");
+  std::string png = snapshot_png;
+  if (png.empty() && snapshot_t >= 0) png = fs::path(out).replace_extension(".png").string();
+  render_point(sc.points[0], out, snapshot_t, png, RunOptions{});
+  std::printf("%s: video written to %s%s%s\n", file.c_str(), out.c_str(),
+              png.empty() ? "" : ", snapshot to ", png.c_str());
+  return 0;
+}
+
+int cmd_model_export(const std::string& out) {
+  export_scene(out);
+  std::printf("UR5 scene written to %s\n", out.c_str());
+  return 0;
+}
+
+int dispatch(int argc, char** argv) {
+  CLI::App app{"phrisim: physical human-robot interaction with differential games"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "phrisim 0.1.0");
+
+  std::string file, out;
+  std::vector<std::string> files, sets;
+  bool video = false, as_json = false;
+
+  auto* run = app.add_subcommand("run", "run a scenario (every point of its sweep)");
+  run->add_option("scenario", file, "scenario file")->required();
+  run->add_option("-o,--output", out, "output directory (default results/NAME)");
+  run->add_option("--set", sets, "override a key: KEY=VALUE (VALUE is YAML)");
+  run->add_flag("--video", video, "also render video.mp4");
+
+  int jobs = 1;
+  bool resume = false;
+  std::string shard;
+  auto* batch = app.add_subcommand("batch", "run several scenario files");
+  batch->add_option("scenarios", files, "scenario files")->required();
+  batch->add_option("-o,--output", out, "output directory (default results)");
+  batch->add_option("-j,--jobs", jobs, "parallel workers")->check(CLI::Range(1, 1024));
+  batch->add_flag("--resume", resume, "skip complete points");
+  batch->add_option("--shard", shard, "run shard I of N (I/N)");
+
+  auto* gains = app.add_subcommand("gains", "print the controller gains");
+  gains->add_option("scenario", file, "scenario file")->required();
+  gains->add_option("--set", sets, "override a key: KEY=VALUE");
+  gains->add_flag("--json", as_json, "print JSON");
+
+  auto* validate = app.add_subcommand("validate", "check scenario files");
+  validate->add_option("scenarios", files, "scenario files")->required();
+
+  std::string scenario_for_ioc;
+  auto* ioc = app.add_subcommand("ioc", "fit the human's weights by inverse optimal control");
+  ioc->add_option("data", file, "recorded trajectory.csv")->required();
+  ioc->add_option("--scenario", scenario_for_ioc, "scenario: plant, game, robot weights")
+      ->required();
+  ioc->add_option("-o,--output", out, "fit file (default: standard output)");
+
+  double snapshot_t = -1;
+  std::string snapshot_png;
+  auto* render = app.add_subcommand("render", "simulate and write a video");
+  render->add_option("scenario", file, "scenario file")->required();
+  render->add_option("-o,--output", out, "video file (.mp4)")->required();
+  render->add_option("--set", sets, "override a key: KEY=VALUE");
+  render->add_option("--snapshot", snapshot_t, "also write a PNG of the frame at time T (s)");
+  render->add_option("--snapshot-file", snapshot_png, "where the PNG goes (default VIDEO.png)");
+
+  std::string model_out = "scene.xml";
+  auto* model = app.add_subcommand("model", "the UR5 model");
+  model->require_subcommand(1);
+  auto* model_export = model->add_subcommand("export", "write the UR5 scene as MJCF");
+  model_export->add_option("-o,--output", model_out, "output file (default scene.xml)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitBadInput;
+  }
+  if (run->parsed()) return cmd_run(file, out, sets, video);
+  if (batch->parsed()) return cmd_batch(files, out);
+  if (gains->parsed()) return cmd_gains(file, sets, as_json);
+  if (validate->parsed()) return cmd_validate(files);
+  if (ioc->parsed()) return cmd_ioc(file, scenario_for_ioc, out);
+  if (render->parsed()) return cmd_render(file, out, sets, snapshot_t, snapshot_png);
+  if (model_export->parsed()) return cmd_model_export(model_out);
+  return kExitBadInput;
+}
+
+}  // namespace
+}  // namespace phrisim
+
+int main(int argc, char** argv) {
+  using namespace phrisim;
+  try {
+    return dispatch(argc, argv);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kExitBadInput;
+  } catch (const RunError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitRunFailed;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitRunFailed;
+  }
+}

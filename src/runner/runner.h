@@ -1,0 +1,62 @@
+// Running scenario points end to end: solve the gains, build the engine and the human, run the
+// loop, write scenario.resolved.yaml, trajectory.csv, summary.json (and video.mp4).
+#pragma once
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "controllers/controllers.h"
+#include "scenario/loader.h"
+
+namespace phrisim {
+
+class MujocoScene;
+
+struct RunOptions {
+  bool video = false;     // --video: film every point even when video.enabled is false
+  bool progress = false;  // progress lines on stderr
+  // The UR5 scene shared by every point of a batch (immutable); loaded on first use if null.
+  std::shared_ptr<const MujocoScene> ur5;
+};
+
+struct PointOutcome {
+  std::string folder;  // relative to the scenario's output dir ("" without a sweep)
+  bool ok = false;
+  std::string reason;
+  nlohmann::ordered_json summary;
+};
+
+// The game and the robot's gains of a scenario; throws RunError with the reason when the
+// controller cannot be solved.
+Game scenario_game(const Scenario& sc);
+ControllerGains solve_scenario_gains(const Scenario& sc, const Game& game);
+// The "controller" object of summary.json (also what `gains --json` prints).
+nlohmann::ordered_json controller_json(const ControllerGains& g);
+
+// Runs one point into `dir` (created if needed). Never throws for run failures: they become
+// ok = false with the reason and status "failed" in summary.json. Throws RunError only when the
+// output itself cannot be written.
+PointOutcome run_point(const ScenarioPoint& point, const std::filesystem::path& dir,
+                       const RunOptions& opt);
+
+// Simulates one point and writes only its video to `mp4` (and a PNG of the frame at
+// `snapshot_t` to `png` when png is not empty). Throws RunError when the run or the video fails.
+void render_point(const ScenarioPoint& point, const std::filesystem::path& mp4, double snapshot_t,
+                  const std::filesystem::path& png, const RunOptions& opt);
+
+// Runs every point of a loaded file into `dir` (points in dir/<folder>/ and dir/index.csv when
+// the file has a sweep). Returns the outcomes in point order.
+std::vector<PointOutcome> run_scenario(const LoadedScenario& file, const std::filesystem::path& dir,
+                                       const RunOptions& opt);
+
+// index.csv: one row per point with its folder, sweep keys, status and the summary's scalars.
+void write_index(const LoadedScenario& file, const std::vector<PointOutcome>& outcomes,
+                 const std::filesystem::path& path);
+
+// Writes `text` to `path` atomically (PATH.part then rename); throws RunError naming the path.
+void write_file_atomic(const std::filesystem::path& path, const std::string& text);
+
+}  // namespace phrisim
