@@ -369,6 +369,10 @@ class Converter {
   SourceLoc fallback_;
 };
 
+const char* game_label(ControllerType t) {
+  return t == ControllerType::cgt ? "cgt" : t == ControllerType::lqr ? "lqr" : "ncgt";
+}
+
 Mat diag2(int n, double pos, double vel) {
   Vec d(2 * n);
   d << Vec::Constant(n, pos), Vec::Constant(n, vel);
@@ -577,6 +581,18 @@ Scenario convert_scenario(const YNode& root, const std::string& source_file,
                           fmt_double(S.threshold) + ", hysteresis = " + fmt_double(S.hysteresis) +
                           ")");
     }
+  }
+  if (s.controller.switching &&
+      s.controller.switch_spec.human_leads == s.controller.switch_spec.robot_leads) {
+    const YNode* sw = Converter::get(ctl, "switching");
+    const YNode* at =
+        first_of({Converter::get(sw, "robot_leads"), Converter::get(sw, "human_leads"), sw,
+                  Converter::get(ctl, "type")});
+    c.fail(at->loc,
+           "controller.switching: human_leads and robot_leads must differ with type: "
+           "switching (both are " +
+               std::string(game_label(s.controller.switch_spec.human_leads)) +
+               "; nothing to switch)");
   }
   if (s.controller.switching) {
     // The controller active at t = 0 (interface.md: the human leads iff alpha >= threshold).
