@@ -89,10 +89,16 @@ IocData read_ioc_csv(const std::filesystem::path& csv) {
   if (line.find('\0') != std::string::npos)
     throw InputError(SourceLoc{file, 1, 1}, "binary data, not a CSV header");
 
-  const std::vector<Field> header = split_fields(line);
+  const std::vector<Field> header_fields = split_fields(line);
+  struct Column {
+    std::string name;
+    int col;
+  };
+  std::vector<Column> header;  // owns the names: `line` is reused for the rows
+  for (const Field& f : header_fields) header.push_back({std::string(f.text), f.col});
   std::map<std::string, int, std::less<>> index;
   for (size_t i = 0; i < header.size(); ++i) {
-    std::string name(header[i].text);
+    const std::string& name = header[i].name;
     if (name.empty())
       throw InputError(SourceLoc{file, 1, header[i].col}, "empty column name in the header");
     if (!index.emplace(name, static_cast<int>(i)).second)
@@ -150,7 +156,7 @@ IocData read_ioc_csv(const std::filesystem::path& csv) {
       if (!v)
         throw InputError(SourceLoc{file, line_no, fld.col},
                          "'" + std::string(fld.text.substr(0, 40)) + "' in column '" +
-                             std::string(header[cols[c]].text) + "' is not a finite number");
+                             header[cols[c]].name + "' is not a finite number");
       values[c].push_back(*v);
     }
     const double t = values[0].back();
@@ -728,13 +734,16 @@ IocFit read_ioc_fit(const std::filesystem::path& path) {
   fit.source = file;
   try {
     YAML::Node ioc;
+    bool have_ioc = false;
     for (auto& [k, v] : entries(file, root, "the fit file")) {
       if (k != "ioc") throw InputError(loc_of(file, v), "unknown key '" + k + "' (expected ioc)");
       ioc = v;
+      have_ioc = true;
     }
-    if (!ioc) throw InputError(SourceLoc{file, 1, 1}, "missing 'ioc:'");
+    if (!have_ioc) throw InputError(SourceLoc{file, 1, 1}, "missing 'ioc:'");
+    // (a default YAML::Node converts to true: keep explicit flags)
     YAML::Node weights, std_errors, gain_node;
-    bool have_game = false;
+    bool have_weights = false, have_std_errors = false, have_gain = false, have_game = false;
     for (auto& [k, v] : entries(file, ioc, "ioc")) {
       if (k == "game") {
         const std::string g = v.IsScalar() ? v.Scalar() : "";
@@ -754,12 +763,15 @@ IocFit read_ioc_fit(const std::filesystem::path& path) {
       } else if (k == "gain") {
         fit.gain = matrix_of(file, v, "ioc.gain", 0);
         gain_node = v;
+        have_gain = true;
       } else if (k == "setpoint") {
         fit.setpoint = vector_of(file, v, "ioc.setpoint");
       } else if (k == "weights") {
         weights = v;
+        have_weights = true;
       } else if (k == "std_errors") {
         std_errors = v;
+        have_std_errors = true;
       } else if (k == "gain_residual" || k == "weight_residual" || k == "condition" ||
                  k == "reproduced_gain_error") {
         const double x = number_of(file, v, "ioc." + k, false);
@@ -788,18 +800,22 @@ IocFit read_ioc_fit(const std::filesystem::path& path) {
       }
     }
     (void)have_game;
-    if (!weights) throw InputError(loc_of(file, ioc), "missing ioc.weights {Qhh, Rh}");
+    if (!have_weights) throw InputError(loc_of(file, ioc), "missing ioc.weights {Qhh, Rh}");
     YAML::Node qn, rn;
+    bool have_q = false, have_r = false;
     for (auto& [k, v] : entries(file, weights, "ioc.weights")) {
-      if (k == "Qhh")
+      if (k == "Qhh") {
         qn = v;
-      else if (k == "Rh")
+        have_q = true;
+      } else if (k == "Rh") {
         rn = v;
-      else
+        have_r = true;
+      } else {
         throw InputError(loc_of(file, v), "unknown key 'ioc.weights." + k + "' (expected Qhh, Rh)");
+      }
     }
-    if (!qn) throw InputError(loc_of(file, weights), "missing ioc.weights.Qhh");
-    if (!rn) throw InputError(loc_of(file, weights), "missing ioc.weights.Rh");
+    if (!have_q) throw InputError(loc_of(file, weights), "missing ioc.weights.Qhh");
+    if (!have_r) throw InputError(loc_of(file, weights), "missing ioc.weights.Rh");
     fit.Qhh = matrix_of(file, qn, "ioc.weights.Qhh", 0);
     if (fit.Qhh.rows() % 2 != 0 || fit.Qhh.rows() != fit.Qhh.cols())
       throw InputError(loc_of(file, qn), "ioc.weights.Qhh must be 2n x 2n (z = [dx; v])");
@@ -811,10 +827,10 @@ IocFit read_ioc_fit(const std::filesystem::path& path) {
                            " (Qhh is " + std::to_string(2 * n) + "x" + std::to_string(2 * n) + ")");
     check_symmetric(file, qn, fit.Qhh, "ioc.weights.Qhh", false);
     check_symmetric(file, rn, fit.Rh, "ioc.weights.Rh", true);
-    if (gain_node && (fit.gain.rows() != n || fit.gain.cols() != 2 * n))
+    if (have_gain && (fit.gain.rows() != n || fit.gain.cols() != 2 * n))
       throw InputError(loc_of(file, gain_node),
                        "ioc.gain must be " + std::to_string(n) + "x" + std::to_string(2 * n));
-    if (std_errors) {
+    if (have_std_errors) {
       for (auto& [k, v] : entries(file, std_errors, "ioc.std_errors")) {
         if (k == "Qhh")
           fit.Qhh_std_error = matrix_of(file, v, "ioc.std_errors.Qhh", 2 * n);
