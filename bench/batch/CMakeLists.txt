@@ -1,0 +1,2 @@
+phrisim_bench(bench_batch bench_batch.cc)
+target_link_libraries(bench_batch PRIVATE phrisim_batch)

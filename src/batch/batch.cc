@@ -1,0 +1,305 @@
+#include "batch/batch.h"
+
+#include <pthread.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <condition_variable>
+#include <cstdio>
+#include <ctime>
+#include <deque>
+#include <mutex>
+#include <regex>
+#include <set>
+#include <thread>
+
+#include "batch/progress.h"
+#include "batch/records.h"
+#include "common/error.h"
+#include "runner/runner.h"
+#include "sim/mujoco/mujoco_scene.h"
+
+namespace phrisim {
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+
+Shard parse_shard(const std::string& text) {
+  static const std::regex form(R"(^\s*(\d{1,9})\s*/\s*(\d{1,9})\s*$)");
+  std::smatch m;
+  if (!std::regex_match(text, m, form))
+    throw InputError("--shard " + text + ": error: expected I/N with whole numbers, e.g. 1/4");
+  Shard s;
+  s.index = std::stoi(m[1]);
+  s.count = std::stoi(m[2]);
+  if (s.count < 1) throw InputError("--shard " + text + ": error: N must be at least 1");
+  if (s.index < 1 || s.index > s.count)
+    throw InputError("--shard " + text + ": error: I must be in 1.." + std::to_string(s.count) +
+                     " (shards are numbered from 1)");
+  return s;
+}
+
+std::string text_hash(const std::string& text) {
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+fs::path point_dir(const fs::path& root, const LoadedScenario& file, const ScenarioPoint& p) {
+  return file.has_sweep ? root / file.name / p.folder : root / file.name;
+}
+
+fs::path point_tmp_dir(const fs::path& final_dir) {
+  return final_dir.parent_path() / (".tmp-" + final_dir.filename().string());
+}
+
+int batch_exit_code(const BatchResult& r) {
+  if (r.signal) return 128 + r.signal;
+  return r.failed ? 1 : 0;
+}
+
+namespace {
+
+// SIGINT/SIGTERM without a handler: the signals are blocked in the constructing thread (and so
+// in every thread started after it) and a watcher thread takes them with sigtimedwait. The
+// first asks the batch to stop; the second exits at once (temporary folders never carry a final
+// name, so nothing half-done looks complete).
+class SignalWatcher {
+ public:
+  explicit SignalWatcher(bool enabled) : enabled_(enabled) {
+    if (!enabled_) return;
+    sigemptyset(&set_);
+    sigaddset(&set_, SIGINT);
+    sigaddset(&set_, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &set_, &old_);
+    thread_ = std::thread([this] { watch(); });
+  }
+  ~SignalWatcher() {
+    if (!enabled_) return;
+    done_ = true;
+    thread_.join();
+    // A signal that arrived since the last wait must not be lost: act on it as the default
+    // action would once the mask is restored, unless one was already handled.
+    pthread_sigmask(SIG_SETMASK, &old_, nullptr);
+  }
+  SignalWatcher(const SignalWatcher&) = delete;
+  SignalWatcher& operator=(const SignalWatcher&) = delete;
+
+  int signal() const { return signal_.load(); }
+
+ private:
+  void watch() {
+    const timespec tick{0, 50 * 1000 * 1000};
+    while (!done_) {
+      const int sig = sigtimedwait(&set_, nullptr, &tick);
+      if (sig <= 0) continue;
+      if (signal_.load() != 0) {
+        static const char msg[] = "\nphrisim: second signal: exiting now\n";
+        [[maybe_unused]] ssize_t n = ::write(STDERR_FILENO, msg, sizeof msg - 1);
+        ::_exit(128 + sig);
+      }
+      signal_ = sig;
+      std::fprintf(stderr,
+                   "\nphrisim: %s: finishing the running points, then stopping (send it again "
+                   "to exit at once)\n",
+                   sig == SIGINT ? "SIGINT" : "SIGTERM");
+    }
+  }
+
+  bool enabled_;
+  sigset_t set_{}, old_{};
+  std::atomic<bool> done_{false};
+  std::atomic<int> signal_{0};
+  std::thread thread_;
+};
+
+struct Job {
+  size_t file = 0, point = 0;
+  fs::path final_dir, tmp_dir;
+};
+
+void remove_tree(const fs::path& p) {
+  std::error_code ec;
+  fs::remove_all(p, ec);
+  if (ec) throw RunError("cannot remove " + p.string() + ": " + ec.message());
+}
+
+// Runs one point into its temporary folder and renames it into place when complete. Never
+// throws: failures become a failed outcome with the reason.
+PointOutcome run_job(const Job& job, const ScenarioPoint& point, const std::string& hash,
+                     const RunOptions& opt) {
+  PointOutcome failed;
+  failed.folder = point.folder;
+  try {
+    remove_tree(job.tmp_dir);
+    run_point(point, job.tmp_dir, opt);
+    remove_tree(job.final_dir);
+    std::error_code ec;
+    fs::rename(job.tmp_dir, job.final_dir, ec);
+    if (ec)
+      throw RunError("cannot move " + job.tmp_dir.string() + " to " + job.final_dir.string() +
+                     ": " + ec.message());
+    // The index is made from the summary as written, so a resumed batch writes the same one.
+    if (auto o = read_complete_point(job.final_dir, point.folder, hash)) return *o;
+    throw RunError("cannot read back " + (job.final_dir / "summary.json").string());
+  } catch (const std::exception& e) {
+    std::error_code ec;
+    fs::remove_all(job.tmp_dir, ec);
+    failed.reason = e.what();
+  }
+  failed.summary = json{{"status", "failed"}, {"reason", failed.reason}};
+  return failed;
+}
+
+void check_names(const std::vector<LoadedScenario>& files) {
+  static const std::regex shard_manifest(R"(^shard-\d+-of-\d+\.json$)");
+  std::set<std::string> seen;
+  for (const LoadedScenario& f : files) {
+    if (f.name == "report.md" || f.name == "plots" || f.name.rfind(".tmp-", 0) == 0 ||
+        std::regex_match(f.name, shard_manifest))
+      throw InputError(f.path + ": error: the name '" + f.name +
+                       "' is reserved for the batch's own files (choose another `name`)");
+    if (!seen.insert(f.name).second)
+      throw InputError(f.path + ": error: another file of this batch has the name '" + f.name +
+                       "' (a batch puts each file's results under DIR/<name>/)");
+  }
+}
+
+}  // namespace
+
+BatchResult run_batch(const std::vector<LoadedScenario>& files, const BatchOptions& opt) {
+  check_names(files);
+  const std::vector<FileRecord> records = file_records(files);
+  const fs::path& root = opt.out;
+  ensure_directory(root);
+
+  // Plan: this shard's points, the complete ones taken as they are under --resume.
+  BatchResult result;
+  Outcomes outcomes(files.size());
+  std::vector<Job> jobs;
+  bool needs_ur5 = false;
+  size_t global = 0;
+  for (size_t f = 0; f < files.size(); ++f) {
+    outcomes[f].resize(files[f].points.size());
+    if (files[f].has_sweep) ensure_directory(root / files[f].name);
+    for (size_t i = 0; i < files[f].points.size(); ++i, ++global) {
+      if (!opt.shard.owns(global)) continue;
+      ++result.points;
+      const ScenarioPoint& p = files[f].points[i];
+      Job job{f, i, point_dir(root, files[f], p), {}};
+      job.tmp_dir = point_tmp_dir(job.final_dir);
+      remove_tree(job.tmp_dir);  // left by a killed batch
+      if (opt.resume) {
+        if (auto o =
+                read_complete_point(job.final_dir, p.folder, records[f].points[i].resolved_hash)) {
+          ++result.skipped;
+          if (!o->ok) ++result.failed;
+          outcomes[f][i] = std::move(*o);
+          continue;
+        }
+      }
+      if (p.scenario.sim.engine == "mujoco") needs_ur5 = true;
+      jobs.push_back(std::move(job));
+    }
+  }
+  if (!opt.shard.active()) {
+    std::error_code ec;
+    for (const FileRecord& f : records) fs::remove(root / f.name / "index.csv.part", ec);
+    fs::remove(root / "report.md.part", ec);
+  } else {
+    const fs::path manifest = root / ("shard-" + std::to_string(opt.shard.index) + "-of-" +
+                                      std::to_string(opt.shard.count) + ".json");
+    json m;
+    m["phrisim_shard"] = {{"index", opt.shard.index}, {"count", opt.shard.count}};
+    m["files"] = records_to_json(records);
+    write_file_atomic(manifest, m.dump(1) + "\n");
+  }
+
+  RunOptions run_opt;
+  if (needs_ur5) run_opt.ur5 = load_ur5_scene();  // one immutable mjModel for every worker
+
+  // Workers take jobs in order; the calling thread collects outcomes, draws the progress and
+  // rewrites the indexes (at most once a second, and at the end).
+  SignalWatcher signals(opt.handle_signals);
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::deque<std::pair<size_t, PointOutcome>> finished;
+  std::atomic<size_t> next{0};
+  std::atomic<bool> stop{false};
+  size_t workers_left = std::min<size_t>(std::max(opt.jobs, 1), jobs.size());
+  std::vector<std::thread> workers;
+  for (size_t w = 0; w < workers_left; ++w)
+    workers.emplace_back([&] {
+      for (;;) {
+        if (stop) break;
+        const size_t j = next++;
+        if (j >= jobs.size()) break;
+        const Job& job = jobs[j];
+        PointOutcome o = run_job(job, files[job.file].points[job.point],
+                                 records[job.file].points[job.point].resolved_hash, run_opt);
+        std::lock_guard<std::mutex> lock(mutex);
+        finished.emplace_back(j, std::move(o));
+        cv.notify_one();
+      }
+      std::lock_guard<std::mutex> lock(mutex);
+      --workers_left;
+      cv.notify_one();
+    });
+
+  BatchProgress progress(opt.progress, jobs.size());
+  std::vector<bool> dirty(files.size(), false);
+  auto last_index = std::chrono::steady_clock::now();
+  size_t done = 0, failed_now = 0;
+  auto flush_indexes = [&] {
+    if (opt.shard.active()) return;
+    write_indexes(root, records, outcomes, dirty);
+    std::fill(dirty.begin(), dirty.end(), false);
+    last_index = std::chrono::steady_clock::now();
+  };
+  {
+    std::unique_lock<std::mutex> lock(mutex);
+    for (;;) {
+      cv.wait_for(lock, std::chrono::milliseconds(100));
+      if (signals.signal() && !stop) stop = true;
+      while (!finished.empty()) {
+        auto [j, o] = std::move(finished.front());
+        finished.pop_front();
+        const Job& job = jobs[j];
+        ++done;
+        if (!o.ok) {
+          ++failed_now;
+          result.failures.push_back(files[job.file].name +
+                                    (o.folder.empty() ? "" : "/" + o.folder) + ": " + o.reason);
+        }
+        outcomes[job.file][job.point] = std::move(o);
+        dirty[job.file] = true;
+      }
+      lock.unlock();
+      progress.update(done, failed_now);
+      if (std::chrono::steady_clock::now() - last_index > std::chrono::seconds(1)) flush_indexes();
+      lock.lock();
+      if (workers_left == 0 && finished.empty()) break;
+    }
+  }
+  for (std::thread& t : workers) t.join();
+  progress.finish(done, failed_now);
+  result.ran = done;
+  result.failed += failed_now;
+  result.signal = signals.signal();
+
+  if (!opt.shard.active()) {
+    std::fill(dirty.begin(), dirty.end(), true);
+    flush_indexes();
+    write_report(root, records, outcomes, opt.plots && !result.signal,
+                 result.signal == 0 && done == jobs.size());
+  }
+  return result;
+}
+
+}  // namespace phrisim

@@ -1,0 +1,308 @@
+#include "batch/records.h"
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "batch/batch.h"
+#include "common/error.h"
+#include "common/numfmt.h"
+#include "common/paths.h"
+
+namespace phrisim {
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+
+std::string read_text_file(const fs::path& path, bool* ok) {
+  std::ifstream in(path, std::ios::binary);
+  if (ok) *ok = static_cast<bool>(in);
+  if (!in) return {};
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void ensure_directory(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw RunError("cannot create output directory " + dir.string() + ": " +
+                   (ec ? ec.message() : "not a directory"));
+}
+
+std::vector<FileRecord> file_records(const std::vector<LoadedScenario>& files) {
+  std::vector<FileRecord> out;
+  for (const LoadedScenario& f : files) {
+    FileRecord r;
+    r.name = f.name;
+    r.has_sweep = f.has_sweep;
+    r.sweep_keys = f.sweep_keys;
+    for (const ScenarioPoint& p : f.points)
+      r.points.push_back(
+          {p.folder, p.sweep_values, p.scenario.metrics.windows, text_hash(p.resolved_yaml)});
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+json records_to_json(const std::vector<FileRecord>& files) {
+  json all = json::array();
+  for (const FileRecord& f : files) {
+    json jf;
+    jf["name"] = f.name;
+    jf["has_sweep"] = f.has_sweep;
+    jf["sweep_keys"] = f.sweep_keys;
+    json points = json::array();
+    for (const PointRecord& p : f.points) {
+      json jp;
+      jp["folder"] = p.folder;
+      json sweep = json::array();
+      for (const auto& [k, v] : p.sweep_values) sweep.push_back({k, v});
+      jp["sweep"] = sweep;
+      jp["windows"] = p.windows;
+      jp["hash"] = p.resolved_hash;
+      points.push_back(jp);
+    }
+    jf["points"] = points;
+    all.push_back(jf);
+  }
+  return all;
+}
+
+std::vector<FileRecord> records_from_json(const json& j, const std::string& where) {
+  try {
+    std::vector<FileRecord> out;
+    for (const json& jf : j.at("files")) {
+      FileRecord f;
+      f.name = jf.at("name").get<std::string>();
+      f.has_sweep = jf.at("has_sweep").get<bool>();
+      f.sweep_keys = jf.at("sweep_keys").get<std::vector<std::string>>();
+      for (const json& jp : jf.at("points")) {
+        PointRecord p;
+        p.folder = jp.at("folder").get<std::string>();
+        for (const json& kv : jp.at("sweep"))
+          p.sweep_values.emplace_back(kv.at(0).get<std::string>(), kv.at(1).get<std::string>());
+        p.windows = jp.at("windows").get<std::vector<double>>();
+        p.resolved_hash = jp.at("hash").get<std::string>();
+        if (p.folder.find('/') != std::string::npos || p.folder.find("..") != std::string::npos)
+          throw InputError(where + ": error: bad point folder '" + p.folder + "'");
+        f.points.push_back(std::move(p));
+      }
+      if (f.name.empty() || f.name.find('/') != std::string::npos || f.name == "." ||
+          f.name == "..")
+        throw InputError(where + ": error: bad scenario name '" + f.name + "'");
+      out.push_back(std::move(f));
+    }
+    return out;
+  } catch (const json::exception& e) {
+    throw InputError(where + ": error: not a phrisim shard manifest (" + e.what() + ")");
+  }
+}
+
+fs::path record_point_dir(const fs::path& root, const FileRecord& f, const PointRecord& p) {
+  return f.has_sweep ? root / f.name / p.folder : root / f.name;
+}
+
+json trim_summary(const json& summary) {
+  json t = json::object();
+  for (const char* key : {"status", "reason", "costs", "E_u", "settling_time", "overshoot_pct"})
+    if (summary.contains(key)) t[key] = summary[key];
+  return t;
+}
+
+std::optional<PointOutcome> read_complete_point(const fs::path& dir, const std::string& folder,
+                                                const std::string& hash) {
+  bool ok = false;
+  const std::string summary_text = read_text_file(dir / "summary.json", &ok);
+  if (!ok) return std::nullopt;
+  const std::string resolved = read_text_file(dir / "scenario.resolved.yaml", &ok);
+  if (!ok || text_hash(resolved) != hash) return std::nullopt;
+  const json summary = json::parse(summary_text, nullptr, /*allow_exceptions=*/false);
+  if (!summary.is_object()) return std::nullopt;
+  PointOutcome o;
+  o.folder = folder;
+  o.ok = summary.contains("status") && summary["status"] == "ok";
+  if (summary.contains("reason") && summary["reason"].is_string())
+    o.reason = summary["reason"].get<std::string>();
+  o.summary = trim_summary(summary);
+  return o;
+}
+
+namespace {
+
+// The index.csv of the done points of one file, through the runner's own write_index.
+void write_file_index(const fs::path& path, const FileRecord& f,
+                      const std::vector<std::optional<PointOutcome>>& outcomes) {
+  LoadedScenario subset;
+  subset.name = f.name;
+  subset.has_sweep = f.has_sweep;
+  subset.sweep_keys = f.sweep_keys;
+  std::vector<PointOutcome> done;
+  for (size_t i = 0; i < f.points.size(); ++i) {
+    if (!outcomes[i]) continue;
+    ScenarioPoint p;
+    p.folder = f.points[i].folder;
+    p.sweep_values = f.points[i].sweep_values;
+    p.scenario.metrics.windows = f.points[i].windows;
+    subset.points.push_back(std::move(p));
+    done.push_back(*outcomes[i]);
+  }
+  write_index(subset, done, path);
+}
+
+std::string md_cell(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '|')
+      out += "\\|";
+    else if (c == '\n')
+      out += ' ';
+    else
+      out += c;
+  }
+  return out;
+}
+
+std::string number_cell(const json& j, const char* key) {
+  if (!j.contains(key) || !j[key].is_number()) return "";
+  return fmt_double(j[key].get<double>());
+}
+
+// Runs /usr/bin/python3 scripts/plot_batch.py ROOT NAME... ; true when it exited 0.
+bool run_plot_script(const fs::path& root, const std::vector<std::string>& names,
+                     std::string* why) {
+  const fs::path python = "/usr/bin/python3";
+  fs::path script;
+  try {
+    script = data_dir() / "scripts" / "plot_batch.py";
+  } catch (const RunError&) {
+  }
+  std::error_code ec;
+  if (!fs::exists(python, ec)) {
+    *why = "/usr/bin/python3 is not installed";
+    return false;
+  }
+  if (script.empty() || !fs::exists(script, ec)) {
+    *why = "scripts/plot_batch.py was not found";
+    return false;
+  }
+  std::vector<std::string> args = {python.string(), script.string(), root.string()};
+  args.insert(args.end(), names.begin(), names.end());
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    *why = "cannot start python";
+    return false;
+  }
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (null >= 0) ::dup2(null, 1);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return true;
+  *why = WIFEXITED(status) && WEXITSTATUS(status) == 3
+             ? "matplotlib is not available to /usr/bin/python3"
+             : "scripts/plot_batch.py failed";
+  return false;
+}
+
+}  // namespace
+
+void write_indexes(const fs::path& root, const std::vector<FileRecord>& files,
+                   const Outcomes& outcomes, const std::vector<bool>& which) {
+  for (size_t f = 0; f < files.size(); ++f)
+    if (files[f].has_sweep && which[f])
+      write_file_index(root / files[f].name / "index.csv", files[f], outcomes[f]);
+}
+
+void write_report(const fs::path& root, const std::vector<FileRecord>& files,
+                  const Outcomes& outcomes, bool plots, bool complete) {
+  size_t total = 0, done = 0, failed = 0;
+  for (size_t f = 0; f < files.size(); ++f)
+    for (const auto& o : outcomes[f]) {
+      ++total;
+      if (o) ++done;
+      if (o && !o->ok) ++failed;
+    }
+  std::vector<std::string> plotted;
+  std::string plot_note;
+  if (!plots) {
+    plot_note = "Plots: not made (--no-plots).";
+  } else if (!complete) {
+    plot_note = "Plots: not made (the batch was interrupted).";
+  } else {
+    std::vector<std::string> names;
+    for (const FileRecord& f : files)
+      if (f.has_sweep) names.push_back(f.name);
+    std::string why;
+    if (names.empty()) {
+      plot_note = "Plots: none (no file has a sweep).";
+    } else if (run_plot_script(root, names, &why)) {
+      std::error_code ec;
+      for (const std::string& n : names)
+        if (fs::exists(root / "plots" / (n + ".png"), ec)) plotted.push_back(n);
+    } else {
+      plot_note = "Plots: not made (" + why + ").";
+    }
+  }
+
+  std::string md = "# Batch report\n\n";
+  md += std::to_string(total) + " point(s) in " + std::to_string(files.size()) +
+        " file(s): " + std::to_string(done) + " done, " + std::to_string(failed) + " failed" +
+        (done < total ? ", " + std::to_string(total - done) + " not run (interrupted)" : "") +
+        ".\n";
+  for (size_t fi = 0; fi < files.size(); ++fi) {
+    const FileRecord& f = files[fi];
+    std::vector<std::string> windows;
+    for (const PointRecord& p : f.points)
+      for (double T : p.windows)
+        if (std::find(windows.begin(), windows.end(), fmt_double(T)) == windows.end())
+          windows.push_back(fmt_double(T));
+    md += "\n## " + md_cell(f.name) + "\n\n";
+    if (f.has_sweep) md += "Index: [" + f.name + "/index.csv](" + f.name + "/index.csv)\n\n";
+    md += "| folder |";
+    for (const std::string& k : f.sweep_keys) md += " " + md_cell(k) + " |";
+    md += " status |";
+    for (const std::string& w : windows) md += " J_h(" + w + ") | J_r(" + w + ") |";
+    md += " E_u | settling_time | overshoot_pct | reason |\n|";
+    const size_t cols = 6 + f.sweep_keys.size() + 2 * windows.size();
+    for (size_t c = 0; c < cols; ++c) md += "---|";
+    md += "\n";
+    for (size_t i = 0; i < f.points.size(); ++i) {
+      const auto& o = outcomes[fi][i];
+      if (!o) continue;
+      const PointRecord& p = f.points[i];
+      md += "| " + md_cell(p.folder.empty() ? f.name : p.folder) + " |";
+      for (const auto& kv : p.sweep_values) md += " " + md_cell(kv.second) + " |";
+      md += o->ok ? " ok |" : " **failed** |";
+      for (const std::string& w : windows) {
+        const json* c = o->summary.contains("costs") && o->summary["costs"].contains(w)
+                            ? &o->summary["costs"][w]
+                            : nullptr;
+        md += " " + (c ? number_cell(*c, "J_h") : "") + " | " + (c ? number_cell(*c, "J_r") : "") +
+              " |";
+      }
+      md += " " + number_cell(o->summary, "E_u") + " | " +
+            number_cell(o->summary, "settling_time") + " | " +
+            number_cell(o->summary, "overshoot_pct") + " | " + md_cell(o->ok ? "" : o->reason) +
+            " |\n";
+    }
+    if (std::find(plotted.begin(), plotted.end(), f.name) != plotted.end())
+      md += "\n![" + f.name + "](plots/" + f.name + ".png)\n";
+  }
+  if (!plot_note.empty()) md += "\n" + plot_note + "\n";
+  write_file_atomic(root / "report.md", md);
+}
+
+}  // namespace phrisim
