@@ -530,10 +530,13 @@ TEST(ScenarioSweep, NoSweepMeansOnePointWithoutAFolder) {
 // ---------------------------------------------------------------------------------------
 // resolved_yaml round trip
 
+// Scenario files under `dir` (IOC fit files, whose top-level key is `ioc:`, are not scenarios).
 std::vector<std::string> yaml_files_under(const std::string& dir) {
   std::vector<std::string> out;
   for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file() && e.path().extension() == ".yaml") out.push_back(e.path().string());
+    if (e.is_regular_file() && e.path().extension() == ".yaml" &&
+        !std::regex_search(read(e.path().string()), std::regex("(^|\n)ioc:")))
+      out.push_back(e.path().string());
   std::sort(out.begin(), out.end());
   return out;
 }
