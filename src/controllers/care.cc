@@ -16,9 +16,7 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 // are exactly symmetric, computed ones (Q + K'RK) to rounding.
 constexpr double kSymmetryTol = 1e-10;
 
-std::string dims(const Mat& M) {
-  return std::to_string(M.rows()) + "x" + std::to_string(M.cols());
-}
+std::string dims(const Mat& M) { return std::to_string(M.rows()) + "x" + std::to_string(M.cols()); }
 
 std::string num(double v) {
   char buf[32];
@@ -26,9 +24,13 @@ std::string num(double v) {
   return buf;
 }
 
-bool symmetric(const Mat& M) {
-  return (M - M.transpose()).norm() <= kSymmetryTol * M.norm();
+// In place, exactly symmetric (0.5 * (P + P') assigned to P itself would alias).
+void symmetrize(Mat& P) {
+  for (Eigen::Index j = 0; j < P.cols(); ++j)
+    for (Eigen::Index i = j + 1; i < P.rows(); ++i) P(i, j) = P(j, i) = 0.5 * (P(i, j) + P(j, i));
 }
+
+bool symmetric(const Mat& M) { return (M - M.transpose()).norm() <= kSymmetryTol * M.norm(); }
 
 // An empty string when the inputs are acceptable, else what is wrong, naming the matrix.
 std::string validate(const Mat& A, const Mat& B, const Mat& Q, const Mat& R) {
@@ -92,8 +94,9 @@ bool lyapunov_solve(const Mat& A, const Mat& C, Mat& X, std::string* why) {
   LAPACK_dgees("V", "N", nullptr, &n, T.data(), &n, &sdim, wr.data(), wi.data(), U.data(), &n,
                work.data(), &lwork, bwork_dummy, &info);
   if (info != 0) {
-    if (why) *why = "real Schur form of the Lyapunov matrix failed (dgees info " +
-                    std::to_string(info) + ")";
+    if (why)
+      *why =
+          "real Schur form of the Lyapunov matrix failed (dgees info " + std::to_string(info) + ")";
     return false;
   }
   Mat Y = U.transpose() * C * U;
@@ -108,7 +111,7 @@ bool lyapunov_solve(const Mat& A, const Mat& C, Mat& X, std::string* why) {
   }
   X = U * Y * U.transpose();
   if (scale != 1.0) X /= scale;
-  X = 0.5 * (X + X.transpose());
+  symmetrize(X);
   return X.allFinite();
 }
 
@@ -123,22 +126,41 @@ struct CareProblem {
   Mat G;
 };
 
-// Newton (Kleinman) refinement in correction form: (A - GP)' dP + dP (A - GP) = -Res(P). Each
-// accepted step must lower the residual; returns the number of steps taken.
+// Componentwise relative residual max_ij |E_ij| / (|A'||P| + |P||A| + |P||G||P| + |Q|)_ij: it
+// sees errors in small entries of P that the normwise residual (dominated by the large terms)
+// cannot, so refinement is driven by both.
+double componentwise_residual(const CareProblem& pb, const Mat& P, const Mat& E) {
+  const Mat Pa = P.cwiseAbs();
+  const Mat AtPa = pb.A.cwiseAbs().transpose() * Pa;
+  const Mat S = AtPa + AtPa.transpose() + Pa * pb.G.cwiseAbs() * Pa + pb.Q.cwiseAbs();
+  double w = 0;
+  for (Eigen::Index j = 0; j < S.cols(); ++j)
+    for (Eigen::Index i = 0; i < S.rows(); ++i)
+      if (S(i, j) > 0) w = std::max(w, std::abs(E(i, j)) / S(i, j));
+  return w;
+}
+
+// Newton (Kleinman) refinement in correction form: (A - GP)' dP + dP (A - GP) = -Res(P). A step
+// is kept when it lowers the residual (normwise, or componentwise without raising the normwise
+// one); returns the number of steps kept.
 int newton_refine(const CareProblem& pb, Mat& P, double& residual, const CareOptions& opt) {
   int steps = 0;
   Mat Rm;
   residual = residual_g(pb.A, pb.G, pb.Q, P, &Rm);
-  for (int k = 0; k < opt.newton_steps && residual > opt.refine_below; ++k) {
+  double cw = componentwise_residual(pb, P, Rm);
+  const double cw_target = 100 * opt.refine_below;
+  for (int k = 0; k < opt.newton_steps && (residual > opt.refine_below || cw > cw_target); ++k) {
     const Mat Ac = pb.A - pb.G * P;
     Mat dP;
     if (!lyapunov_solve(Ac, -Rm, dP, nullptr)) break;
     const Mat Pn = P + dP;
     Mat Rn;
     const double rn = residual_g(pb.A, pb.G, pb.Q, Pn, &Rn);
-    if (!(rn < residual)) break;
+    const double cwn = componentwise_residual(pb, Pn, Rn);
+    if (!(rn < residual || (cwn < cw && rn <= 2 * residual + 1e-16))) break;
     P = Pn;
     residual = rn;
+    cw = cwn;
     Rm = std::move(Rn);
     ++steps;
   }
@@ -147,7 +169,7 @@ int newton_refine(const CareProblem& pb, Mat& P, double& residual, const CareOpt
 
 // K, residual, stabilising and status from a candidate P.
 void finish(const CareProblem& pb, CareResult& r, const CareOptions& opt) {
-  r.P = 0.5 * (r.P + r.P.transpose());
+  symmetrize(r.P);
   if (!r.P.allFinite()) {
     r.status = SolveStatus::not_stabilising;
     r.message = r.method + ": non-finite solution";
@@ -183,12 +205,88 @@ CareResult failed(const std::string& method, SolveStatus s, const std::string& w
 }
 
 void refine_and_finish(const CareProblem& pb, CareResult& r, const CareOptions& opt) {
-  r.P = 0.5 * (r.P + r.P.transpose());
+  symmetrize(r.P);
   if (r.P.allFinite() && opt.newton_steps > 0) {
     double res = 0;
     if (newton_refine(pb, r.P, res, opt) > 0) r.method += "+newton";
   }
   finish(pb, r, opt);
+}
+
+// Symplectic balancing diag(D, D^-1) of the Hamiltonian [[A, -G], [-Q, -A']] (keeps it
+// Hamiltonian): LAPACK's scaling of H, reduced to d_i = sqrt(s_i / s_{n+i}) rounded to a power
+// of two so that the scaling is exact. The balanced problem is (D^-1 A D, D^-1 G D^-1, D Q D)
+// with solution D P D.
+Vec symplectic_balance(const CareProblem& pb) {
+  const int n = static_cast<int>(pb.A.rows());
+  const int n2 = 2 * n;
+  Mat H(n2, n2);
+  H << pb.A, -pb.G, -pb.Q, -pb.A.transpose();
+  Vec d = Vec::Ones(n);
+  std::vector<double> scale(n2);
+  int ilo = 0, ihi = 0, info = 0;
+  LAPACK_dgebal("S", &n2, H.data(), &n2, &ilo, &ihi, scale.data(), &info);
+  if (info == 0) {
+    for (int i = 0; i < n; ++i) {
+      const double e = std::round(0.5 * std::log2(scale[i] / scale[n + i]));
+      if (std::isfinite(e)) d(i) = std::exp2(std::clamp(e, -60.0, 60.0));
+    }
+  }
+  return d;
+}
+
+// Structure-preserving doubling (Chu, Fan, Lin 2005): the Cayley transform with shift gamma
+// maps the Hamiltonian's stable eigenvalues into the unit disc; doubling squares them each step,
+// so H_k -> P quadratically with only n x n products and one n x n LU per step (no 2n x 2n
+// Schur form). gamma > max Re eig(A) keeps A - gamma I and W invertible.
+CareResult sda(const CareProblem& pb, const CareOptions& opt) {
+  const auto n = pb.A.rows();
+  const Mat I = Mat::Identity(n, n);
+  // Work on the balanced problem (badly scaled states otherwise cost digits in small entries).
+  const Vec d = symplectic_balance(pb);
+  const Vec di = d.cwiseInverse();
+  const Mat A = di.asDiagonal() * pb.A * d.asDiagonal();
+  const Mat G = di.asDiagonal() * pb.G * di.asDiagonal();
+  const Mat Q = d.asDiagonal() * pb.Q * d.asDiagonal();
+  const double a1 = A.cwiseAbs().colwise().sum().maxCoeff();
+  double gamma = std::max(1.25 * a1, std::sqrt(G.norm() * Q.norm()));
+  if (!(gamma > 0)) gamma = 1.0;
+  const std::string method = "sda";
+  const Mat Agi = (A - gamma * I).partialPivLu().inverse();  // A_g^-1
+  const Mat Agi_G = Agi * G;
+  const Mat W = (A - gamma * I).transpose() + Q * Agi_G;  // A_g' + Q A_g^-1 G
+  const Eigen::PartialPivLU<Mat> W_lu(W);
+  if (!(W_lu.rcond() > 1e3 * kEps))
+    return failed(method, SolveStatus::no_convergence, "ill-conditioned initial pencil");
+  const Mat Wi = W_lu.inverse();
+  Mat E = I + 2 * gamma * Wi.transpose();
+  Mat Gk = 2 * gamma * Agi_G * Wi;    // G_0 = 2 gamma A_g^-1 G W^-1
+  Mat Hk = 2 * gamma * Wi * Q * Agi;  // H_0 = 2 gamma W^-1 Q A_g^-1
+  constexpr int kMaxDoublings = 60;
+  bool converged = false;
+  for (int k = 0; k < kMaxDoublings; ++k) {
+    const Eigen::PartialPivLU<Mat> M_lu(I + Gk * Hk);
+    const Mat Mi_E = M_lu.solve(E);
+    const Mat Mi_G = M_lu.solve(Gk);
+    const Mat Et = E.transpose();
+    const Mat dH = Et * Hk * Mi_E;
+    Gk += E * Mi_G * Et;
+    Hk += dH;
+    E = E * Mi_E;
+    if (!Hk.allFinite()) break;
+    if (dH.norm() <= 1e-15 * Hk.norm()) {
+      converged = true;
+      break;
+    }
+  }
+  if (!converged)
+    return failed(method, SolveStatus::no_convergence,
+                  "doubling did not converge (eigenvalues close to the imaginary axis?)");
+  CareResult r;
+  r.method = method;
+  r.P = di.asDiagonal() * Hk * di.asDiagonal();
+  refine_and_finish(pb, r, opt);
+  return r;
 }
 
 // Ordered real Schur form of the (balanced, scaled) Hamiltonian [[A, -G], [-Q, -A']]: the
@@ -199,21 +297,7 @@ CareResult schur_newton(const CareProblem& pb, const CareOptions& opt) {
   Mat H(n2, n2);
   H << pb.A, -pb.G, -pb.Q, -pb.A.transpose();
 
-  // Symplectic balancing diag(D, D^-1) (keeps H Hamiltonian): LAPACK's scaling of H, reduced
-  // to d_i = sqrt(s_i / s_{n+i}) rounded to a power of two so that the scaling is exact.
-  Vec d = Vec::Ones(n);
-  {
-    Mat Hb = H;
-    std::vector<double> scale(n2);
-    int ilo = 0, ihi = 0, info = 0;
-    LAPACK_dgebal("S", &n2, Hb.data(), &n2, &ilo, &ihi, scale.data(), &info);
-    if (info == 0) {
-      for (int i = 0; i < n; ++i) {
-        const double e = std::round(0.5 * std::log2(scale[i] / scale[n + i]));
-        if (std::isfinite(e)) d(i) = std::exp2(std::clamp(e, -60.0, 60.0));
-      }
-    }
-  }
+  const Vec d = symplectic_balance(pb);
   // Norm scaling of the two off-diagonal blocks: solve for P/sigma with G*sigma and Q/sigma.
   Mat Gb = d.cwiseInverse().asDiagonal() * pb.G * d.cwiseInverse().asDiagonal();
   Mat Qb = d.asDiagonal() * pb.Q * d.asDiagonal();
@@ -229,8 +313,8 @@ CareResult schur_newton(const CareProblem& pb, const CareOptions& opt) {
   std::vector<lapack_logical> bwork(n2);
   const int lwork = static_cast<int>(work.size());
   int sdim = 0, info = 0;
-  LAPACK_dgees("V", "S", select_stable, &n2, H.data(), &n2, &sdim, wr.data(), wi.data(),
-               U.data(), &n2, work.data(), &lwork, bwork.data(), &info);
+  LAPACK_dgees("V", "S", select_stable, &n2, H.data(), &n2, &sdim, wr.data(), wi.data(), U.data(),
+               &n2, work.data(), &lwork, bwork.data(), &info);
   const std::string method = "schur+newton";
   if (info != 0 && info <= n2)
     return failed(method, SolveStatus::no_convergence, "QR algorithm on the Hamiltonian failed");
@@ -240,8 +324,8 @@ CareResult schur_newton(const CareProblem& pb, const CareOptions& opt) {
                   "imaginary axis)");
   if (sdim != n)
     return failed(method, SolveStatus::not_stabilising,
-                  "the Hamiltonian has " + std::to_string(sdim) + " stable eigenvalues instead of " +
-                      std::to_string(n) +
+                  "the Hamiltonian has " + std::to_string(sdim) +
+                      " stable eigenvalues instead of " + std::to_string(n) +
                       " (eigenvalues on the imaginary axis: (A, B) not stabilisable or (Q, A) not "
                       "detectable)");
   const Eigen::PartialPivLU<Mat> lu(U.topLeftCorner(n, n).transpose());
@@ -335,8 +419,7 @@ const char* to_string(SolveStatus s) {
 }
 
 bool is_hurwitz(const Mat& A_cl) {
-  return A_cl.size() > 0 && A_cl.allFinite() &&
-         max_real_part(A_cl) < -1e3 * kEps * A_cl.norm();
+  return A_cl.size() > 0 && A_cl.allFinite() && max_real_part(A_cl) < -1e3 * kEps * A_cl.norm();
 }
 
 double care_residual(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat& P) {
@@ -356,22 +439,30 @@ CareResult solve_care(const Mat& A, const Mat& B, const Mat& Q, const Mat& R,
   CareProblem pb{A, B, 0.5 * (Q + Q.transpose()), 0.5 * (R + R.transpose()), {}, {}};
   pb.R_llt.compute(pb.R);
   const Mat W = pb.R_llt.matrixL().solve(B.transpose());  // L^-1 B'
-  pb.G = W.transpose() * W;                                // B R^-1 B', symmetric by construction
+  pb.G = W.transpose() * W;                               // B R^-1 B', symmetric by construction
 
   switch (opt.method) {
     case CareMethod::schur_newton:
       return schur_newton(pb, opt);
     case CareMethod::slicot:
       return slicot_sb02od(pb, opt);
+    case CareMethod::sda:
+      return sda(pb, opt);
     case CareMethod::automatic:
       break;
   }
-  CareResult first = schur_newton(pb, opt);
-  if (first.ok()) return first;
-  CareResult second = slicot_sb02od(pb, opt);
-  if (second.ok()) return second;
-  CareResult best = better(first, second);
-  best.message = first.message + "; " + second.message;
+  // Measured order (bench_controllers, test corpus): doubling is 5-20x cheaper than a 2n x 2n
+  // Schur form and as accurate when it converges; the Schur path (balanced, Newton-refined) is
+  // the robust one; SLICOT last. The first result that is ok wins, else the best of all.
+  CareResult attempts[3];
+  attempts[0] = sda(pb, opt);
+  if (attempts[0].ok()) return attempts[0];
+  attempts[1] = schur_newton(pb, opt);
+  if (attempts[1].ok()) return attempts[1];
+  attempts[2] = slicot_sb02od(pb, opt);
+  if (attempts[2].ok()) return attempts[2];
+  CareResult best = better(better(attempts[0], attempts[1]), attempts[2]);
+  best.message = attempts[0].message + "; " + attempts[1].message + "; " + attempts[2].message;
   return best;
 }
 
@@ -380,8 +471,7 @@ Mat solve_lyapunov(const Mat& A, const Mat& Q) {
     throw std::invalid_argument("solve_lyapunov: A must be square and non-empty (got " + dims(A) +
                                 ")");
   if (Q.rows() != A.rows() || Q.cols() != A.cols())
-    throw std::invalid_argument("solve_lyapunov: Q must be " + dims(A) + " (got " + dims(Q) +
-                                ")");
+    throw std::invalid_argument("solve_lyapunov: Q must be " + dims(A) + " (got " + dims(Q) + ")");
   if (!A.allFinite() || !Q.allFinite())
     throw std::invalid_argument("solve_lyapunov: non-finite entries");
   if (!symmetric(Q)) throw std::invalid_argument("solve_lyapunov: Q must be symmetric");

@@ -8,29 +8,30 @@ namespace phrisim {
 
 enum class SolveStatus {
   ok,
-  invalid_input,     // wrong sizes, non-finite entries, R not positive definite, Q not symmetric
-  not_stabilising,   // no stabilising solution (not stabilisable / not detectable)
-  no_convergence,    // an iteration hit its cap
-  inaccurate,        // a solution was found but its relative residual is above tolerance
+  invalid_input,    // wrong sizes, non-finite entries, R not positive definite, Q not symmetric
+  not_stabilising,  // no stabilising solution (not stabilisable / not detectable)
+  no_convergence,   // an iteration hit its cap
+  inaccurate,       // a solution was found but its relative residual is above tolerance
 };
 const char* to_string(SolveStatus s);
 
 struct CareResult {
-  Mat P;                      // symmetric stabilising solution
-  Mat K;                      // R^-1 B' P
-  double residual = 0;        // ||A'P + PA - PBR^-1B'P + Q||_F / (||A'P||+||PA||+||PBR^-1B'P||+||Q||)
-  bool stabilising = false;   // A - B K Hurwitz
+  Mat P;                // symmetric stabilising solution
+  Mat K;                // R^-1 B' P
+  double residual = 0;  // ||A'P + PA - PBR^-1B'P + Q||_F / (||A'P||+||PA||+||PBR^-1B'P||+||Q||)
+  bool stabilising = false;  // A - B K Hurwitz
   SolveStatus status = SolveStatus::invalid_input;
-  std::string message;        // why, when status != ok
-  std::string method;         // which algorithm produced P (e.g. "slicot-sb02od", "schur+newton")
+  std::string message;  // why, when status != ok
+  std::string method;   // which algorithm produced P (e.g. "slicot-sb02od", "schur+newton")
   bool ok() const { return status == SolveStatus::ok; }
 };
 
-// Which algorithm solve_care uses. automatic: ordered Schur + Newton first (cheapest, and on
-// the test corpus as accurate as SLICOT); SLICOT SB02OD is tried only when that result is not
-// stabilising or misses residual_tol, and the better of the two (stabilising first, then the
-// smaller residual) is returned.
-enum class CareMethod { automatic, schur_newton, slicot };
+// Which algorithm solve_care uses. automatic (chosen by measurement, see bench/controllers):
+// structure-preserving doubling first (fastest), then the balanced ordered-Schur method, then
+// SLICOT SB02OD, each followed by Newton refinement when its residual is above refine_below;
+// the first stabilising result within residual_tol is returned, else the best of the three
+// (stabilising first, then the smaller residual) with every path's reason in the message.
+enum class CareMethod { automatic, schur_newton, slicot, sda };
 
 struct CareOptions {
   double residual_tol = 1e-10;  // relative residual required for status ok

@@ -10,9 +10,7 @@ namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
-std::string dims(const Mat& M) {
-  return std::to_string(M.rows()) + "x" + std::to_string(M.cols());
-}
+std::string dims(const Mat& M) { return std::to_string(M.rows()) + "x" + std::to_string(M.cols()); }
 
 std::string num(double v) {
   char buf[32];
@@ -318,8 +316,8 @@ ControllerGains solve_ncgt(const Game& g, double alpha, const NcgtOptions& opt) 
   if (!opt.newton_only) {
     for (int k = 0; k < opt.max_iterations && e.rel.max() > kSwitchToNewton; ++k) {
       ++iterations;
-      const CareResult ch = solve_care(d.A - d.Br * e.Kr, d.Bh,
-                                       d.Qh + e.Kr.transpose() * d.Rhr * e.Kr, d.Rh);
+      const CareResult ch =
+          solve_care(d.A - d.Br * e.Kr, d.Bh, d.Qh + e.Kr.transpose() * d.Rhr * e.Kr, d.Rh);
       if (!ch.ok()) {
         iteration_failure = "human best response: " + ch.message;
         break;

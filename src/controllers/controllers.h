@@ -12,12 +12,12 @@ namespace phrisim {
 struct ControllerGains {
   ControllerType type = ControllerType::cgt;
   double alpha = 0.5;
-  Mat K_h, K_r;        // n x 2n each: full blocks
-  Vec s_h, s_r;        // set-points: z_ref for CGT (both), ref_h / ref_r for LQR and NCGT
-  Vec z_ref;           // CGT only: the shared reference (empty otherwise)
+  Mat K_h, K_r;  // n x 2n each: full blocks
+  Vec s_h, s_r;  // set-points: z_ref for CGT (both), ref_h / ref_r for LQR and NCGT
+  Vec z_ref;     // CGT only: the shared reference (empty otherwise)
   std::vector<int> z_ref_undetermined;  // CGT: components of z_ref in the null space of Q_gt
-  Mat P_h, P_r;        // Riccati solutions (CGT: the joint P in P_h, P_r empty)
-  Mat A_cl;            // A - B_h K_h - B_r K_r
+  Mat P_h, P_r;                         // Riccati solutions (CGT: the joint P in P_h, P_r empty)
+  Mat A_cl;                             // A - B_h K_h - B_r K_r
   CVec eig_closed_loop;
   double residual = 0;  // largest relative residual of the Riccati equation(s) solved
   int iterations = 0;   // NCGT: iterations used
@@ -31,8 +31,8 @@ struct ControllerGains {
 };
 
 struct NcgtOptions {
-  int max_iterations = 200;   // Lyapunov (Gauss-Seidel) iterations from the LQR gains
-  int max_newton = 50;        // Newton iterations on the coupled equations if those fail
+  int max_iterations = 200;  // Lyapunov (Gauss-Seidel) iterations from the LQR gains
+  int max_newton = 50;       // Newton iterations on the coupled equations if those fail
   double residual_tol = 1e-10;
   // Optional starting point (both or neither; 2n x 2n symmetric) instead of the LQR solutions,
   // used to check that different starts reach the same Nash solution.

@@ -16,7 +16,6 @@ void sb02od_(const char* dico, const char* jobb, const char* fact, const char* u
              const int* ldq, const double* r, const int* ldr, const double* l, const int* ldl,
              double* rcond, double* x, const int* ldx, double* alfar, double* alfai, double* beta,
              double* s, const int* lds, double* t, const int* ldt, double* u, const int* ldu,
-             const double* tol, int* iwork, double* dwork, const int* ldwork, int* bwork,
-             int* info, std::size_t, std::size_t, std::size_t, std::size_t, std::size_t,
-             std::size_t);
+             const double* tol, int* iwork, double* dwork, const int* ldwork, int* bwork, int* info,
+             std::size_t, std::size_t, std::size_t, std::size_t, std::size_t, std::size_t);
 }

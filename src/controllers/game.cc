@@ -6,9 +6,7 @@
 namespace phrisim {
 namespace {
 
-std::string dims(const Mat& M) {
-  return std::to_string(M.rows()) + "x" + std::to_string(M.cols());
-}
+std::string dims(const Mat& M) { return std::to_string(M.rows()) + "x" + std::to_string(M.cols()); }
 
 void require_size(const Mat& M, Eigen::Index rows, Eigen::Index cols, const std::string& name) {
   if (M.rows() != rows || M.cols() != cols)

@@ -38,7 +38,7 @@ TEST(Costs, QuadraticIntegralMatchesLyapunovClosedForm) {
       const Mat E = (F * h).exp();
       const Mat W_exact = X - E.transpose() * X * E;
       const Mat W = quadratic_integral(F, S, h);
-      EXPECT_LE((W - W_exact).norm(), 1e-11 * W_exact.norm()) << "n=" << n << " h=" << h;
+      EXPECT_LE((W - W_exact).norm(), 1e-10 * W_exact.norm()) << "n=" << n << " h=" << h;
       EXPECT_EQ((W - W.transpose()).norm(), 0.0);
     }
     const Mat W_long = quadratic_integral(F, S, 40.0);

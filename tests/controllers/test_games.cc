@@ -24,8 +24,8 @@ double coupled_residual(const Game& g, double alpha, const ControllerGains& c, c
   const Mat Acl = g.A - g.Bh * Kh - g.Br * Kr;
   auto rel = [&](const Mat& P, const Mat& Q, const Mat& Ko, const Mat& Ro, const Mat& Kx,
                  const Mat& Rx) {
-    const Mat E = Acl.transpose() * P + P * Acl + Q + Ko.transpose() * Ro * Ko +
-                  Kx.transpose() * Rx * Kx;
+    const Mat E =
+        Acl.transpose() * P + P * Acl + Q + Ko.transpose() * Ro * Ko + Kx.transpose() * Rx * Kx;
     return E.norm() / ((Acl.transpose() * P).norm() + (P * Acl).norm() + Q.norm() +
                        (Ko.transpose() * Ro * Ko).norm() + (Kx.transpose() * Rx * Kx).norm());
   };

@@ -1,0 +1,2 @@
+phrisim_bench(bench_controllers bench_care.cc)
+target_link_libraries(bench_controllers PRIVATE phrisim_controllers)
