@@ -180,7 +180,7 @@ void BM_EncodeOnly(benchmark::State& state) {
   double cpu = 0;
   for (auto _ : state) {
     const double cpu0 = process_cpu_s();
-    Mp4Encoder enc(out, EncoderSettings{w, h, kFps, "default"});
+    Mp4Encoder enc(out, EncoderSettings{w, h, kFps, state.range(2) ? "fast" : "default", {}});
     for (const auto& f : frames_rgb) enc.encode(f.data());
     enc.finish();
     cpu += process_cpu_s() - cpu0;
@@ -189,12 +189,16 @@ void BM_EncodeOnly(benchmark::State& state) {
   state.counters["fps"] =
       benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
   state.counters["cpu_ms_per_frame"] = 1e3 * cpu / frames;
+  state.counters["MiB_file"] = static_cast<double>(fs::file_size(out)) / (1 << 20);
   fs::remove(out);
 }
 
+// Third argument: quality (0 default = x264 veryfast, 1 fast = ultrafast).
 BENCHMARK(BM_EncodeOnly)
-    ->Args({640, 480})
-    ->Args({1280, 720})
+    ->Args({640, 480, 0})
+    ->Args({1280, 720, 0})
+    ->Args({640, 480, 1})
+    ->Args({1280, 720, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_RenderWithOverlays)

@@ -88,8 +88,13 @@ struct Mp4Encoder::Impl {
           "cannot make an MP4 muxer for " + path.string());
     fmt.reset(f);
 
-    const AVCodec* codec = find_video_encoder();
-    if (!codec) throw RunError("video: libavcodec has neither an H.264 nor an MPEG-4 encoder");
+    const AVCodec* codec =
+        s.codec.empty() ? find_video_encoder() : avcodec_find_encoder_by_name(s.codec.c_str());
+    if (!codec) {
+      throw RunError(s.codec.empty()
+                         ? "video: libavcodec has neither an H.264 nor an MPEG-4 encoder"
+                         : "video: libavcodec has no encoder " + s.codec);
+    }
     codec_name = codec->name;
     enc.reset(avcodec_alloc_context3(codec));
     if (!enc) throw RunError("video: avcodec_alloc_context3 failed");

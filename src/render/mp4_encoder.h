@@ -12,6 +12,8 @@ struct EncoderSettings {
   int width = 640, height = 480;  // even (yuv420p)
   double fps = 30;
   std::string quality = "default";  // default | fast | high: encoder speed/size trade-off
+  // An encoder by libavcodec name ("libx264", "mpeg4"); empty: H.264, else MPEG-4 Part 2.
+  std::string codec;
 };
 
 class Mp4Encoder {

@@ -175,7 +175,7 @@ struct VideoRecorder::Impl {
     tmp = partial_path(out);
     try {
       encoder = std::make_unique<Mp4Encoder>(
-          tmp, EncoderSettings{spec.width, spec.height, spec.fps, spec.quality});
+          tmp, EncoderSettings{spec.width, spec.height, spec.fps, spec.quality, {}});
     } catch (const RunError& e) {
       std::error_code ec;
       std::filesystem::remove(tmp, ec);

@@ -11,6 +11,7 @@
 #include "common/error.h"
 #include "decode.h"
 #include "render/gl_context.h"
+#include "render/mp4_encoder.h"
 #include "render/progress_bar.h"
 #include "render/video_recorder.h"
 
@@ -226,6 +227,38 @@ TEST_F(CartVideo, SnapshotPngDecodesAndIsTheFrameAtItsTime) {
   EXPECT_GE(best, 14u);
   EXPECT_LE(best, 16u);
   EXPECT_LT(best_diff, 4.0);
+}
+
+// The fallback codec writes a file of the same shape (frames, rate, duration, size).
+TEST(Mp4Encoder, Mpeg4FallbackWritesTheSameTiming) {
+  const fs::path dir = temp_dir();
+  const int w = 64, h = 48;
+  EncoderSettings settings{w, h, 25, "default", "mpeg4"};
+  {
+    Mp4Encoder enc(dir / "m.mp4", settings);
+    EXPECT_EQ(enc.codec_name(), "mpeg4");
+    std::vector<uint8_t> rgb(static_cast<size_t>(w) * h * 3);
+    for (int k = 0; k < 10; ++k) {
+      for (size_t i = 0; i < rgb.size(); ++i) rgb[i] = static_cast<uint8_t>((i + 7 * k) % 251);
+      enc.encode(rgb.data());
+    }
+    enc.finish();
+  }
+  const DecodedVideo v = decode_file(dir / "m.mp4");
+  EXPECT_EQ(v.codec, "mpeg4");
+  EXPECT_EQ(v.pixel_format, "yuv420p");
+  EXPECT_EQ(v.width, w);
+  EXPECT_EQ(v.height, h);
+  EXPECT_EQ(v.frames.size(), 10u);
+  EXPECT_NEAR(v.container_duration, 0.4, 1e-3);
+  fs::remove_all(dir);
+}
+
+TEST(Mp4Encoder, UnknownEncoderIsARunError) {
+  const fs::path dir = temp_dir();
+  EXPECT_THROW(Mp4Encoder(dir / "x.mp4", EncoderSettings{64, 48, 25, "default", "no-such-codec"}),
+               RunError);
+  fs::remove_all(dir);
 }
 
 TEST(VideoRecorder, OsmesaPathNeverLoadsLibEgl) {
