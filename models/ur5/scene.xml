@@ -36,7 +36,7 @@
   </default>
 
   <worldbody>
-    <light name="key" pos="1.5 -1.5 3" dir="-0.5 0.5 -1" diffuse="0.7 0.7 0.7" castshadow="true"/>
+    <light name="key" pos="1.5 -1.5 3" dir="-0.5 0.5 -1" diffuse="0.5 0.5 0.5" castshadow="true"/>
     <light name="fill" directional="true" pos="0 0 3" dir="0 0 -1" diffuse="0.3 0.3 0.3"
            castshadow="false"/>
     <geom name="floor" type="plane" size="4 4 0.1" material="floor"/>
@@ -48,7 +48,7 @@
       <geom name="table_leg4" type="box" pos="-0.65 -0.45 0.35" size="0.025 0.025 0.35" material="table"/>
     </body>
 
-    <camera name="side" pos="0.2 -2.2 1.45" xyaxes="1 0 0 0 0.25 0.97" fovy="45"/>
+    <camera name="side" pos="0 -1.9 1.4" xyaxes="1 0 0 0 0.3 0.95" fovy="45"/>
     <camera name="front" pos="2.2 -0.3 1.45" xyaxes="0 1 0 -0.25 0 0.97" fovy="45"/>
     <camera name="top" pos="0 -0.3 3.0" xyaxes="1 0 0 0 1 0" fovy="45"/>
     <camera name="ee" mode="targetbody" target="handle" pos="0.5 -1.1 1.4" fovy="40"/>

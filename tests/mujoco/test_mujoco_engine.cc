@@ -2,8 +2,10 @@
 // measures, determinism, and failures that end with a reason.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <thread>
 #include <unsupported/Eigen/MatrixFunctions>
 

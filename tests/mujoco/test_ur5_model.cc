@@ -2,6 +2,7 @@
 // Jacobian checked against each other; the exported scene; the start pose's workspace.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
