@@ -1,2 +1,6 @@
 phrisim_bench(bench_arbitration bench_arbitration.cc)
 target_link_libraries(bench_arbitration PRIVATE phrisim_sim)
+if(TARGET phrisim_mujoco)
+  target_link_libraries(bench_arbitration PRIVATE phrisim_mujoco)
+  target_compile_definitions(bench_arbitration PRIVATE PHRISIM_HAVE_MUJOCO=1)
+endif()

@@ -10,6 +10,10 @@
 #include "../../tests/arbitration/games.h"
 #include "controllers/arbitration.h"
 #include "human_models/human.h"
+#include "sim/loop.h"
+#ifdef PHRISIM_HAVE_MUJOCO
+#include "sim/mujoco/mujoco_engine.h"
+#endif
 
 namespace phrisim {
 namespace {
@@ -82,6 +86,53 @@ BENCHMARK(BM_FixedPolicyStep)->Arg(1)->Arg(6);
 BENCHMARK(BM_ForceLawCgtStep)->Arg(1)->Arg(6);
 BENCHMARK(BM_ForceLawCgtStepWithHuman)->Arg(1)->Arg(6);
 BENCHMARK(BM_SwitchingStepWithHuman)->Arg(1)->Arg(6);
+
+#ifdef PHRISIM_HAVE_MUJOCO
+// The whole UR5 closed loop (MuJoCo engine, ideal human, logging to memory) for 2 s episodes of
+// the paper's experiment (ref_h 0.6 m, ref_r 0.3 m), with each policy, in the same run:
+// time per step = time per episode / 2000. Engine construction is not timed.
+Scenario ur5_experiment() {
+  Scenario sc = paper_scenario();
+  sc.task.ref_h = arbtest::vec({0.6, 0});
+  sc.task.ref_r = arbtest::vec({0.3, 0});
+  sc.sim.engine = "mujoco";
+  sc.sim.duration = 2;
+  return sc;
+}
+
+template <class MakePolicy>
+void run_ur5_episodes(benchmark::State& state, MakePolicy make) {
+  static const auto scene = load_ur5_scene();
+  const Scenario sc = ur5_experiment();
+  const Game g = game_of(sc);
+  std::vector<double> sink;
+  sink.reserve(2001 * 8);
+  LoopOutputs out;
+  out.on_output = [&](const Sample& s) {
+    sink.push_back(s.z(0));
+    sink.push_back(s.u_r(0));
+  };
+  long steps = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::unique_ptr<RobotPolicy> p = make(sc, g);
+    Human human(sc.human, g, p->gains(), sc.sim.dt);
+    MujocoEngine engine(scene, sc);
+    sink.clear();
+    state.ResumeTiming();
+    const LoopResult r = run_stepped(sc, g, *p, human, engine, out);
+    if (!r.ok) state.SkipWithError(r.reason.c_str());
+    steps += 2000;
+  }
+  state.SetItemsProcessed(steps);
+}
+void BM_Ur5LoopFixed(benchmark::State& s) { run_ur5_episodes(s, fixed_cgt); }
+void BM_Ur5LoopForceLawCgt(benchmark::State& s) { run_ur5_episodes(s, force_cgt); }
+void BM_Ur5LoopSwitching(benchmark::State& s) { run_ur5_episodes(s, switching); }
+BENCHMARK(BM_Ur5LoopFixed)->MinTime(2.0);
+BENCHMARK(BM_Ur5LoopForceLawCgt)->MinTime(2.0);
+BENCHMARK(BM_Ur5LoopSwitching)->MinTime(2.0);
+#endif
 
 // The gains at a new alpha: table lookup vs a cold direct solve vs a warm-started one.
 ControllerType type_of(long i) { return static_cast<ControllerType>(i); }
@@ -162,6 +213,7 @@ void report_accuracy(bool full) {
   std::vector<Choice> choices;
   auto uni = [](double step, GainInterp i) {
     GainTableOptions o;
+    o.grid = GainGrid::uniform;
     o.step = step;
     o.interp = i;
     return o;
@@ -171,6 +223,7 @@ void report_accuracy(bool full) {
     o.grid = GainGrid::chebyshev;
     o.chebyshev_nodes = m;
     o.interp = i;
+    o.resample_logit_step = 0;
     return o;
   };
   choices.push_back({"uniform 0.01 linear", uni(0.01, GainInterp::linear)});
@@ -179,6 +232,7 @@ void report_accuracy(bool full) {
   auto logit = [](double step) {
     GainTableOptions o;
     o.grid = GainGrid::logit;
+    o.interp = GainInterp::cubic;
     o.logit_step = step;
     return o;
   };
@@ -187,6 +241,12 @@ void report_accuracy(bool full) {
   choices.push_back({"logit 0.025 cubic", logit(0.025)});
   choices.push_back({"chebyshev 33 barycentric", cheb(33, GainInterp::barycentric)});
   choices.push_back({"chebyshev 65 barycentric", cheb(65, GainInterp::barycentric)});
+  choices.push_back({"default: cheb 65 -> logit 0.0125", default_gain_table_options()});
+  {
+    GainTableOptions o;
+    o.resample_logit_step = 0.025;
+    choices.push_back({"cheb 65 -> logit 0.025", o});
+  }
   std::printf(
       "Gain-table interpolation error on [0.05, 0.95] (max relative, Frobenius, over\n"
       "K_h, K_r, s_h, s_r at dense alphas off the nodes) and build time:\n");

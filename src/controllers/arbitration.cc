@@ -10,12 +10,6 @@
 namespace phrisim {
 namespace {
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
 // gains_ for `table` at alpha: the complete direct solve where the table holds one, else the
 // interpolated blocks (the solver's by-products left empty).
 void set_gains(const GainTable& table, double alpha, InterpolatedGains& scratch,
@@ -68,7 +62,7 @@ GainTable make_table(const Game& g, ControllerType type, const AlphaSource& s,
 
 AlphaSource AlphaSource::constant(double alpha) {
   if (!(alpha > 0 && alpha < 1))
-    throw InputError("controller.alpha must be in (0, 1) (got " + num(alpha) + ")");
+    throw InputError("controller.alpha must be in (0, 1) (got " + fmt_double(alpha) + ")");
   AlphaSource s;
   s.alpha0_ = s.alpha_ = s.lo_ = s.hi_ = alpha;
   return s;
@@ -103,7 +97,7 @@ AlphaSource AlphaSource::force_law(const ArbitrationSpec& law, double alpha0, co
     throw InputError("controller.arbitration.law: unknown law '" + law.law + "' (expected force)");
   if (!(law.alpha_min > 0 && law.alpha_max < 1 && law.alpha_min <= law.alpha_max))
     throw InputError("controller.arbitration: need 0 < alpha_min <= alpha_max < 1 (got " +
-                     num(law.alpha_min) + ", " + num(law.alpha_max) + ")");
+                     fmt_double(law.alpha_min) + ", " + fmt_double(law.alpha_max) + ")");
   if (!std::isfinite(law.gain)) throw InputError("controller.arbitration.gain must be finite");
   if (!(law.rate_limit >= 0)) throw InputError("controller.arbitration.rate_limit must be >= 0");
   if (!(dt > 0 && std::isfinite(dt))) throw InputError("arbitration: dt must be positive");

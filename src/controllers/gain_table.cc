@@ -60,6 +60,8 @@ GainTable::GainTable(const Game& g, ControllerType type, double lo, double hi,
                      fmt_double(lo) + ", " + fmt_double(hi) + "])");
   if (opt.grid == GainGrid::uniform && !(opt.step > 0 && std::isfinite(opt.step)))
     throw InputError("gain table: step must be positive (got " + fmt_double(opt.step) + ")");
+  if (!(opt.resample_logit_step >= 0 && std::isfinite(opt.resample_logit_step)))
+    throw InputError("gain table: resample_logit_step must be >= 0");
   if (opt.grid == GainGrid::logit && !(opt.logit_step > 0 && std::isfinite(opt.logit_step)))
     throw InputError("gain table: logit_step must be positive (got " + fmt_double(opt.logit_step) +
                      ")");
@@ -98,7 +100,30 @@ GainTable::GainTable(const Game& g, ControllerType type, double lo, double hi,
     bary_.resize(m);
     for (size_t j = 0; j < m; ++j)
       bary_[j] = (j % 2 ? -1.0 : 1.0) * (j == 0 || j + 1 == m ? 0.5 : 1);
+    if (opt.resample_logit_step > 0 && nodes_.size() > 1) resample(opt.resample_logit_step);
   }
+}
+
+GainTableOptions default_gain_table_options() { return GainTableOptions{}; }
+
+void GainTable::resample(double logit_step) {
+  GainTableOptions fine = opt_;
+  fine.grid = GainGrid::logit;
+  fine.logit_step = logit_step;
+  const std::vector<double> x = make_nodes(lo_, hi_, fine);
+  Mat data(data_.rows(), static_cast<long>(x.size()));
+  for (size_t j = 0; j < x.size(); ++j) {
+    const auto hit = std::find(nodes_.begin(), nodes_.end(), x[j]);
+    if (hit != nodes_.end())
+      data.col(static_cast<long>(j)) = data_.col(hit - nodes_.begin());
+    else
+      combine(x[j], data.col(static_cast<long>(j)).data(), data_.rows());
+  }
+  nodes_ = x;
+  data_ = std::move(data);
+  bary_.clear();
+  opt_ = fine;
+  opt_.interp = GainInterp::cubic;
 }
 
 const ControllerGains* GainTable::exact_gains(double alpha) const {

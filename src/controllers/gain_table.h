@@ -21,14 +21,22 @@ enum class GainInterp {
 };
 
 struct GainTableOptions {
-  GainGrid grid = GainGrid::uniform;
-  GainInterp interp = GainInterp::cubic;
+  GainGrid grid = GainGrid::chebyshev;
+  GainInterp interp = GainInterp::barycentric;
   // Node spacing of the uniform grid in alpha (the range is cut into ceil((hi - lo) / step)
   // equal steps) and of the logit grid in logit units; or the number of Chebyshev nodes.
   double step = 0.01;
   double logit_step = 0.05;
-  int chebyshev_nodes = 33;
+  int chebyshev_nodes = 65;
+  // With the Chebyshev grid and barycentric interpolation: resample that (spectrally
+  // accurate) interpolant once, at construction, onto a logit grid of this step and
+  // interpolate per step with the local cubic there (4 nodes per evaluation instead of all).
+  // 0 keeps the global interpolant.
+  double resample_logit_step = 0.0125;
 };
+// The default (chosen by measurement, see docs/beyond-the-paper.md): 65 Chebyshev solves,
+// resampled onto a 0.0125 logit grid, local cubic per step.
+GainTableOptions default_gain_table_options();
 
 // The interpolated quantities of one controller: efforts u_i = -K_i (z - s_i).
 struct InterpolatedGains {
@@ -43,7 +51,8 @@ class GainTable {
   // bitwise. lo == hi makes a table of that one alpha. Throws RunError naming the alpha and
   // the reason when a node cannot be solved, InputError for a bad range or options.
   GainTable(const Game& g, ControllerType type, double lo, double hi,
-            const std::vector<double>& exact = {}, const GainTableOptions& opt = {});
+            const std::vector<double>& exact = {},
+            const GainTableOptions& opt = default_gain_table_options());
 
   // Writes the gains at alpha (clamped to [lo, hi]) into `out`; allocates nothing once `out`
   // has the right sizes. Returns true when the value is an exact node (a direct solve).
@@ -56,13 +65,17 @@ class GainTable {
   ControllerType type() const { return type_; }
   double lo() const { return lo_; }
   double hi() const { return hi_; }
+  // The interpolation nodes (after resampling: the logit grid, not direct solves).
   const std::vector<double>& nodes() const { return nodes_; }
+  // The alphas solved directly (eval() is bitwise the solve there).
+  const std::vector<double>& solved_alphas() const { return exact_alpha_; }
   int dof() const { return n_; }
 
  private:
   // Node weights for alpha: the first node index and up to nodes_.size() weights.
   int weights(double alpha, double* w) const;
   void combine(double alpha, double* packed, long rows) const;
+  void resample(double logit_step);
 
   ControllerType type_;
   GainTableOptions opt_;

@@ -80,12 +80,14 @@ TEST(ForceLaw, StaysInBoundsAndObeysTheRateLimit) {
   const double dt = 1e-3, rate = 0.5;
   AlphaSource s = AlphaSource::force_law(law(0.05, 0.1, 0.8, rate), 0.5, g, dt);
   std::mt19937 rng(7);
-  std::normal_distribution<double> big(0.0, 200.0);  // often far beyond the rate limit
+  std::normal_distribution<double> noise(0.0, 20.0);
   double prev = s.update(0, 0, one(0));
   bool hit_lo = false, hit_hi = false, limited = false;
   for (long k = 1; k < 20000; ++k) {
-    const double bias = (k / 2000) % 2 ? 60 : -60;  // long pushes that reach both bounds
-    const double a = s.update(k, k * dt, one(bias + big(rng)));
+    // Long pushes of ~60 N (0.05 * 60 = 3/s: beyond the limit) that reach both bounds, and
+    // every 7th step a light touch (0.15/s: within it).
+    const double push = k % 7 == 0 ? 3 : ((k / 2000) % 2 ? 60 : -60) + noise(rng);
+    const double a = s.update(k, k * dt, one(push));
     ASSERT_GE(a, 0.1);
     ASSERT_LE(a, 0.8);
     ASSERT_LE(std::abs(a - prev), rate * dt * (1 + 1e-12)) << k;
@@ -121,15 +123,15 @@ TEST(Schedule, PiecewiseLinearAndHeldOutside) {
 
 // ---- arbitrated policy ---------------------------------------------------------------------
 
-struct Run {
+struct Recorded {
   std::vector<Sample> samples;
   LoopResult result;
 };
 
-Run run(const Scenario& sc, const Game& g, RobotPolicy& p) {
+Recorded run(const Scenario& sc, const Game& g, RobotPolicy& p) {
   Human human(sc.human, g, p.gains(), sc.sim.dt);
   LinearEngine e(sc.plant, sc.task.z0, sc.sim.dt);
-  Run r;
+  Recorded r;
   LoopOutputs out;
   out.on_output = [&](const Sample& s) { r.samples.push_back(s); };
   r.result = run_stepped(sc, g, p, human, e, out);
@@ -144,7 +146,7 @@ TEST(ArbitratedPolicy, ConstantScheduleEqualsTheFixedControllerExactly) {
     const ControllerGains direct = solve_controller(g, type, 0.37);
     ArbitratedPolicy arb(g, type, AlphaSource::schedule({{0.0, 0.37}, {5.0, 0.37}}));
     FixedPolicy fixed(direct);
-    const Run a = run(sc, g, arb), f = run(sc, g, fixed);
+    const Recorded a = run(sc, g, arb), f = run(sc, g, fixed);
     EXPECT_TRUE(arb.gains().K_h == direct.K_h && arb.gains().K_r == direct.K_r);
     EXPECT_TRUE(arb.gains().s_h == direct.s_h && arb.gains().s_r == direct.s_r);
     ASSERT_EQ(a.samples.size(), f.samples.size());
@@ -181,7 +183,7 @@ TEST(ArbitratedPolicy, ForceLawInTheLoopUsesThePreviousHumanEffort) {
   const Game g = game_of(sc);
   const ArbitrationSpec a = law(0.02, 0.05, 0.95, 0.5);
   ArbitratedPolicy p(g, ControllerType::cgt, AlphaSource::force_law(a, 0.3, g, sc.sim.dt));
-  const Run r = run(sc, g, p);
+  const Recorded r = run(sc, g, p);
   ASSERT_GT(r.samples.size(), 100u);
   EXPECT_EQ(r.samples[0].alpha, 0.3);
   for (size_t k = 1; k < r.samples.size(); ++k) {
@@ -271,7 +273,7 @@ TEST(SwitchingPolicy, BumplessAcrossASwitch) {
   const double blend = 0.1, dt = sc.sim.dt;
   SwitchingPolicy smooth(g, switching(0.5, 0.05, blend), sched);
   SwitchingPolicy abrupt(g, switching(0.5, 0.05, 0.0), sched);
-  const Run r = run(sc, g, smooth), q = run(sc, g, abrupt);
+  const Recorded r = run(sc, g, smooth), q = run(sc, g, abrupt);
   ASSERT_EQ(smooth.switches().size(), 1u);
   const size_t ks = static_cast<size_t>(std::lround(smooth.switches()[0].t / dt));
   // Without a blend the effort jumps by the gap between the two controllers' efforts.
@@ -307,7 +309,7 @@ TEST(SwitchingPolicy, SwitchBackMidBlendStaysContinuous) {
   const auto sched = AlphaSource::schedule({{0.2, 0.6}, {0.3, 0.4}, {0.4, 0.6}});
   SwitchingPolicy p(g, switching(0.5, 0.05, 0.5), sched);
   SwitchingPolicy abrupt(g, switching(0.5, 0.05, 0.0), sched);
-  const Run r = run(sc, g, p), q = run(sc, g, abrupt);
+  const Recorded r = run(sc, g, p), q = run(sc, g, abrupt);
   ASSERT_EQ(p.switches().size(), 2u);
   const size_t k1 = static_cast<size_t>(std::lround(p.switches()[0].t / sc.sim.dt));
   const size_t k2 = static_cast<size_t>(std::lround(p.switches()[1].t / sc.sim.dt));
@@ -321,7 +323,7 @@ TEST(SwitchingPolicy, HumanPlaysTheActiveGame) {
   Scenario sc = paper_scenario();
   const Game g = game_of(sc);
   SwitchingPolicy p(g, switching(0.5, 0.05, 0.1), AlphaSource::schedule({{0.3, 0.8}, {0.9, 0.2}}));
-  const Run r = run(sc, g, p);
+  const Recorded r = run(sc, g, p);
   // Row k: the human's effort is the active game's K_h (z - s_h) (direct solve, off-table).
   for (size_t k : {100u, 1500u}) {
     const Sample& s = r.samples[k];

@@ -13,9 +13,10 @@ using arbtest::cartesian6_scenario;
 using arbtest::game_of;
 using arbtest::paper_scenario;
 
-// The bound the default table (uniform 0.01 steps, cubic) is stated to meet on [0.05, 0.95]:
+// The bound the default table (65 Chebyshev solves resampled onto a 0.0125 logit grid, local
+// cubic) is stated to meet on [0.05, 0.95]:
 // relative Frobenius error of K_h, K_r, s_h and s_r against a direct solve.
-constexpr double kTableBound = 1e-6;
+constexpr double kTableBound = 2e-8;
 
 std::vector<double> dense_alphas(double lo, double hi, int m) {
   std::vector<double> a;
@@ -55,6 +56,7 @@ TEST(GainTable, CoarseLinearTableIsMeasurablyWorse) {
   // The error measure can fail: a 0.1-step linear table misses the bound by orders.
   const Game g = game_of(paper_scenario());
   GainTableOptions opt;
+  opt.grid = GainGrid::uniform;
   opt.step = 0.1;
   opt.interp = GainInterp::linear;
   const GainTable t(g, ControllerType::cgt, 0.05, 0.95, {}, opt);
@@ -65,7 +67,7 @@ TEST(GainTable, ExactAtNodesAndAtRequestedAlphas) {
   const Game g = game_of(paper_scenario());
   const GainTable t(g, ControllerType::ncgt, 0.2, 0.8, {0.3141});
   InterpolatedGains out;
-  for (double a : {0.2, t.nodes()[7], 0.3141, 0.8}) {
+  for (double a : {0.2, t.solved_alphas()[7], 0.3141, 0.8}) {
     EXPECT_TRUE(t.eval(a, out)) << a;
     expect_bitwise(out, solve_ncgt(g, a));
   }
@@ -81,6 +83,7 @@ TEST(GainTable, ChebyshevBarycentricAlsoMeetsTheBound) {
   opt.grid = GainGrid::chebyshev;
   opt.interp = GainInterp::barycentric;
   opt.chebyshev_nodes = 65;
+  opt.resample_logit_step = 0;  // the global interpolant itself
   const GainTable t(g, ControllerType::cgt, 0.05, 0.95, {}, opt);
   EXPECT_LT(table_error(t, g, dense_alphas(0.05, 0.95, 500)).max_rel, kTableBound);
 }
@@ -100,9 +103,11 @@ TEST(GainTable, RejectsBadRangesAndOptions) {
   EXPECT_THROW(GainTable(g, ControllerType::cgt, 0.2, 1.0), InputError);
   EXPECT_THROW(GainTable(g, ControllerType::cgt, 0.2, 0.5, {0.7}), InputError);
   GainTableOptions bad;
+  bad.grid = GainGrid::uniform;
   bad.step = 0;
   EXPECT_THROW(GainTable(g, ControllerType::cgt, 0.2, 0.5, {}, bad), InputError);
   GainTableOptions bary;
+  bary.grid = GainGrid::uniform;
   bary.interp = GainInterp::barycentric;  // needs the Chebyshev grid
   EXPECT_THROW(GainTable(g, ControllerType::cgt, 0.2, 0.5, {}, bary), InputError);
 }

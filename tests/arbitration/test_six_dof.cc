@@ -68,8 +68,9 @@ TEST(SixDof, CgtEffortsVanishAtEquilibriumLqrAndNcgtKeepPushing) {
     const double scale = k.u_h(sc.task.z0).norm() + k.u_r(sc.task.z0).norm();
     const double at_eq = k.u_h(z_eq).norm() + k.u_r(z_eq).norm();
     if (type == ControllerType::cgt) {
+      // (Not necessarily at z_ref: with position-velocity cross weights z_ref has a velocity
+      // part, and [K_h; K_r] has rank n, so the efforts vanish on a whole affine set.)
       EXPECT_LT(at_eq, 1e-9 * scale);
-      EXPECT_LT((z_eq - k.z_ref).norm(), 1e-9 * k.z_ref.norm());
     } else {
       EXPECT_GT(at_eq, 1e-2 * scale) << to_string(type);
     }
