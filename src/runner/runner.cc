@@ -8,6 +8,7 @@
 
 #include "common/error.h"
 #include "common/numfmt.h"
+#include "controllers/arbitration.h"
 #include "human_models/human.h"
 #include "render/video_recorder.h"
 #include "sim/linear_engine.h"
@@ -137,24 +138,32 @@ void ensure_dir(const fs::path& dir) {
 
 namespace {
 
+// True when the scenario uses the role-arbitration keys (interface.md): trajectory.csv then
+// has `alpha` and `active` columns and summary.json `switches` and `alpha_final`.
+bool uses_arbitration(const Scenario& sc) {
+  const ControllerSpec& c = sc.controller;
+  return c.switching || c.arbitration.enabled || !c.alpha_schedule.empty();
+}
+
 // One simulated point: the gains, the engine, the human and the loop, with the given sinks.
 struct Simulation {
   Game game;
-  ControllerGains robot;
+  std::unique_ptr<RobotPolicy> policy;  // fixed gains, or gains that follow alpha / switch
+  ControllerGains robot;                // the gains at t = 0
   std::unique_ptr<Engine> engine;
   std::unique_ptr<Human> human;
   bool closed_form = false;
 
   Simulation(const Scenario& sc, const RunOptions& opt)
-      : game(scenario_game(sc)), robot(solve_scenario_gains(sc, game)) {
+      : game(scenario_game(sc)), policy(make_robot_policy(sc, game)), robot(policy->gains()) {
     human = std::make_unique<Human>(sc.human, game, robot, sc.sim.dt);
     engine = make_engine(sc, opt);
-    closed_form = sc.sim.engine == "linear" && human->is_ideal();
+    closed_form = policy->fixed() && sc.sim.engine == "linear" && human->is_ideal();
   }
 
   LoopResult run(const Scenario& sc, const LoopOutputs& out) {
     return closed_form ? run_closed_form(sc, game, robot, *human, out)
-                       : run_stepped(sc, game, robot, *human, *engine, out);
+                       : run_stepped(sc, game, *policy, *human, *engine, out);
   }
 };
 
@@ -189,6 +198,7 @@ PointOutcome run_point(const ScenarioPoint& point, const fs::path& dir, const Ru
     summary["controller"] = controller_json(sim.robot);
     TrajectoryColumns cols;
     cols.dof = sc.dof();
+    cols.alpha_active = uses_arbitration(sc);
     cols.engine_extras = sim.engine->extra_columns();
     TrajectoryWriter traj(dir / "trajectory.csv", cols);
     std::unique_ptr<VideoRecorder> video;
@@ -212,6 +222,13 @@ PointOutcome run_point(const ScenarioPoint& point, const fs::path& dir, const Ru
     summary["overshoot_pct"] = r.metrics.overshoot_pct;
     summary["final_state"] = vector_json(r.metrics.final_state);
     summary["t_end"] = r.t_end;
+    if (uses_arbitration(sc)) {
+      json sw = json::array();
+      for (const SwitchEvent& e : sim.policy->switches())
+        sw.push_back({{"t", e.t}, {"from", to_string(e.from)}, {"to", to_string(e.to)}});
+      summary["switches"] = sw;
+      summary["alpha_final"] = sim.policy->alpha();
+    }
     const auto warnings = sim.engine->warnings();
     if (!warnings.empty()) summary["warnings"] = warnings;
     outcome.ok = r.ok;
