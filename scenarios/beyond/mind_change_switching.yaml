@@ -4,5 +4,5 @@ extends: mind_change_base.yaml
 name: mind_change_switching
 controller:
   type: switching
-  arbitration: {law: force, gain: 0.02, alpha_min: 0.05, alpha_max: 0.95, rate_limit: 0.5}
+  arbitration: {law: force, gain: 0.1, alpha_min: 0.05, alpha_max: 0.95, rate_limit: 0.5}
   switching: {human_leads: cgt, robot_leads: ncgt, threshold: 0.5, hysteresis: 0.05, blend: 0.1}
