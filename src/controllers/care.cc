@@ -61,6 +61,25 @@ std::string validate(const Mat& A, const Mat& B, const Mat& Q, const Mat& R) {
   return {};
 }
 
+double max_real_part(const Mat& M);
+
+// Cheap certificate that M is Hurwitz: the Cayley transform C = (M - cI)^-1 (M + cI) has its
+// eigenvalues in the unit disc exactly when M's are in the open left half plane, and
+// ||C^(2^k)|| < 1/2 proves it. Inconclusive after a few squarings: eigenvalues decide.
+bool certainly_hurwitz(const Mat& M) {
+  const auto n = M.rows();
+  const double c = M.cwiseAbs().colwise().sum().maxCoeff();
+  if (!(c > 0)) return false;
+  const Mat I = Mat::Identity(n, n);
+  const Eigen::PartialPivLU<Mat> lu(M - c * I);
+  Mat C = lu.solve(M + c * I);
+  for (int k = 0; k < 8; ++k) {
+    if (C.cwiseAbs().colwise().sum().maxCoeff() < 0.5) return true;
+    C = (C * C).eval();
+  }
+  return false;
+}
+
 double max_real_part(const Mat& M) {
   const Eigen::EigenSolver<Mat> es(M, /*computeEigenvectors=*/false);
   if (es.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
@@ -179,8 +198,9 @@ void finish(const CareProblem& pb, CareResult& r, const CareOptions& opt) {
   r.K = pb.R_llt.solve(pb.B.transpose() * r.P);
   r.residual = residual_g(pb.A, pb.G, pb.Q, r.P);
   const Mat Acl = pb.A - pb.B * r.K;
-  const double re = max_real_part(Acl);
-  r.stabilising = re < -1e3 * kEps * Acl.norm();
+  const bool certified = certainly_hurwitz(Acl);
+  const double re = certified ? 0.0 : max_real_part(Acl);
+  r.stabilising = certified || re < -1e3 * kEps * Acl.norm();
   if (!r.stabilising) {
     r.status = SolveStatus::not_stabilising;
     r.message = r.method + ": A - B K has an eigenvalue with real part " + num(re) +
@@ -214,23 +234,34 @@ void refine_and_finish(const CareProblem& pb, CareResult& r, const CareOptions& 
 }
 
 // Symplectic balancing diag(D, D^-1) of the Hamiltonian [[A, -G], [-Q, -A']] (keeps it
-// Hamiltonian): LAPACK's scaling of H, reduced to d_i = sqrt(s_i / s_{n+i}) rounded to a power
-// of two so that the scaling is exact. The balanced problem is (D^-1 A D, D^-1 G D^-1, D Q D)
-// with solution D P D.
+// Hamiltonian). The similarity scales column i and row n+i of H (entries of A(:,i), Q(:,i)) by
+// d_i and row i and column n+i (entries of A(i,:), G(i,:)) by 1/d_i; Osborne-style sweeps
+// equalise the two 1-norms, d_i rounded to a power of two so the scaling is exact (LAPACK's
+// dgebal does not keep the structure and was 10 % of a 12-state solve). The balanced problem
+// is (D^-1 A D, D^-1 G D^-1, D Q D) with solution D P D.
 Vec symplectic_balance(const CareProblem& pb) {
-  const int n = static_cast<int>(pb.A.rows());
-  const int n2 = 2 * n;
-  Mat H(n2, n2);
-  H << pb.A, -pb.G, -pb.Q, -pb.A.transpose();
+  const auto n = pb.A.rows();
   Vec d = Vec::Ones(n);
-  std::vector<double> scale(n2);
-  int ilo = 0, ihi = 0, info = 0;
-  LAPACK_dgebal("S", &n2, H.data(), &n2, &ilo, &ihi, scale.data(), &info);
-  if (info == 0) {
-    for (int i = 0; i < n; ++i) {
-      const double e = std::round(0.5 * std::log2(scale[i] / scale[n + i]));
-      if (std::isfinite(e)) d(i) = std::exp2(std::clamp(e, -60.0, 60.0));
+  for (int sweep = 0; sweep < 4; ++sweep) {
+    bool changed = false;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double grow = 0, shrink = 0;  // scale with d_i and with 1 / d_i
+      for (Eigen::Index k = 0; k < n; ++k) {
+        if (k != i) {
+          grow += std::abs(pb.A(k, i)) * d(i) / d(k);
+          shrink += std::abs(pb.A(i, k)) * d(k) / d(i);
+        }
+        grow += std::abs(pb.Q(k, i)) * d(i) * d(k);
+        shrink += std::abs(pb.G(i, k)) / (d(i) * d(k));
+      }
+      if (!(grow > 0 && shrink > 0)) continue;
+      const double e = std::round(0.25 * std::log2(shrink / grow));  // d_i^2 change, halved
+      if (e != 0 && std::isfinite(e)) {
+        d(i) *= std::exp2(std::clamp(e, -20.0, 20.0));
+        changed = true;
+      }
     }
+    if (!changed) break;
   }
   return d;
 }
@@ -264,17 +295,23 @@ CareResult sda(const CareProblem& pb, const CareOptions& opt) {
   Mat Hk = 2 * gamma * Wi * Q * Agi;  // H_0 = 2 gamma W^-1 Q A_g^-1
   constexpr int kMaxDoublings = 60;
   bool converged = false;
+  Mat EG(n, 2 * n);
   for (int k = 0; k < kMaxDoublings; ++k) {
     const Eigen::PartialPivLU<Mat> M_lu(I + Gk * Hk);
-    const Mat Mi_E = M_lu.solve(E);
-    const Mat Mi_G = M_lu.solve(Gk);
+    EG << E, Gk;
+    const Mat Mi_EG = M_lu.solve(EG);  // (I + G_k H_k)^-1 [E_k, G_k] in one solve
+    const auto Mi_E = Mi_EG.leftCols(n);
+    const auto Mi_G = Mi_EG.rightCols(n);
     const Mat Et = E.transpose();
-    const Mat dH = Et * Hk * Mi_E;
-    Gk += E * Mi_G * Et;
+    const Mat dH = (Et * Hk) * Mi_E;
+    Gk += E * (Mi_G * Et);
     Hk += dH;
-    E = E * Mi_E;
+    E = (E * Mi_E).eval();
     if (!Hk.allFinite()) break;
-    if (dH.norm() <= 1e-15 * Hk.norm()) {
+    // Quadratic convergence: the next update is O(||E_{k+1}||^2) relative, so stop once that
+    // is below rounding, or when this update already was.
+    const double e1 = E.cwiseAbs().colwise().sum().maxCoeff();
+    if (dH.norm() <= 1e-15 * Hk.norm() || e1 * e1 <= 1e-17) {
       converged = true;
       break;
     }
