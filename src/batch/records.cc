@@ -1,6 +1,7 @@
 #include "batch/records.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -204,6 +205,9 @@ bool run_plot_script(const fs::path& root, const std::vector<std::string>& names
   if (pid == 0) {
     const int null = ::open("/dev/null", O_WRONLY);
     if (null >= 0) ::dup2(null, 1);
+    sigset_t none;  // the batch blocks SIGINT/SIGTERM in its threads; the plotter must not
+    sigemptyset(&none);
+    ::sigprocmask(SIG_SETMASK, &none, nullptr);
     ::execv(argv[0], argv.data());
     ::_exit(127);
   }

@@ -1,5 +1,5 @@
 add_executable(phrisim main.cc)
-target_link_libraries(phrisim PRIVATE phrisim_runner CLI11::CLI11)
+target_link_libraries(phrisim PRIVATE phrisim_runner phrisim_batch CLI11::CLI11)
 set_target_properties(phrisim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 phrisim_warnings(phrisim)
 install(TARGETS phrisim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

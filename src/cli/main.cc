@@ -2,10 +2,15 @@
 // 2 bad usage or bad scenario.
 #include <unistd.h>
 
+#include <csignal>
+
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
+#include "batch/batch.h"
+#include "batch/regress.h"
 #include "common/error.h"
 #include "common/numfmt.h"
 #include "human_models/ioc.h"
@@ -51,28 +56,50 @@ int cmd_run(const std::string& file, const std::string& out, const std::vector<s
   return failed ? kExitRunFailed : 0;
 }
 
-int cmd_batch(const std::vector<std::string>& files, const std::string& out) {
-  const fs::path root = out.empty() ? fs::path("results") : fs::path(out);
+int cmd_batch(const std::vector<std::string>& files, const std::string& out, int jobs, bool resume,
+              const std::string& shard, bool plots) {
+  BatchOptions opt;
+  opt.out = out.empty() ? fs::path("results") : fs::path(out);
+  opt.jobs = jobs;
+  opt.resume = resume;
+  opt.plots = plots;
+  if (!shard.empty()) opt.shard = parse_shard(shard);
   // Validate every file first so a bad one fails before anything runs.
   std::vector<LoadedScenario> loaded;
   for (const auto& f : files) loaded.push_back(load_scenario(f));
-  int failed = 0;
-  size_t points = 0;
-  RunOptions opt;
-  opt.progress = progress_wanted();
-  for (const auto& sc : loaded) {
-    const auto outcomes = run_scenario(sc, root / sc.name, opt);
-    points += outcomes.size();
-    for (const auto& o : outcomes)
-      if (!o.ok) {
-        ++failed;
-        std::fprintf(stderr, "%s: point %s failed: %s\n", sc.path.c_str(), o.folder.c_str(),
-                     o.reason.c_str());
-      }
-  }
-  std::printf("batch: %zu point(s), %d failed; results in %s\n", points, failed,
-              root.string().c_str());
-  return failed ? kExitRunFailed : 0;
+  const BatchResult r = run_batch(loaded, opt);
+  constexpr size_t kShownFailures = 20;
+  for (size_t i = 0; i < std::min(r.failures.size(), kShownFailures); ++i)
+    std::fprintf(stderr, "batch: failed: %s\n", r.failures[i].c_str());
+  if (r.failures.size() > kShownFailures)
+    std::fprintf(stderr, "batch: ... and %zu more failures (see index.csv)\n",
+                 r.failures.size() - kShownFailures);
+  std::printf("batch: %zu point(s)%s: %zu run, %zu already complete, %zu failed%s; results in %s\n",
+              r.points, opt.shard.active() ? (" of shard " + shard).c_str() : "", r.ran, r.skipped,
+              r.failed,
+              r.signal ? (r.signal == SIGINT ? ", stopped by SIGINT" : ", stopped by SIGTERM") : "",
+              opt.out.string().c_str());
+  return batch_exit_code(r);
+}
+
+int cmd_merge(const std::vector<std::string>& dirs, const std::string& out, bool plots) {
+  std::vector<fs::path> paths(dirs.begin(), dirs.end());
+  const MergeResult r = merge_shards(paths, out, plots);
+  std::printf("merge: %zu shard(s), %zu point(s), %zu failed; merged into %s\n", r.shards, r.points,
+              r.failed, out.c_str());
+  return r.failed ? kExitRunFailed : 0;
+}
+
+int cmd_regress(const std::vector<std::string>& files, const std::string& golden, bool update,
+                int jobs, bool keep) {
+  std::vector<LoadedScenario> loaded;
+  for (const auto& f : files) loaded.push_back(load_scenario(f));
+  RegressOptions opt;
+  opt.golden = golden;
+  opt.update = update;
+  opt.jobs = jobs;
+  opt.keep = keep;
+  return run_regress(loaded, opt);
 }
 
 int cmd_gains(const std::string& file, const std::vector<std::string>& sets, bool as_json) {
@@ -173,7 +200,24 @@ int dispatch(int argc, char** argv) {
   batch->add_option("-o,--output", out, "output directory (default results)");
   batch->add_option("-j,--jobs", jobs, "parallel workers")->check(CLI::Range(1, 1024));
   batch->add_flag("--resume", resume, "skip complete points");
-  batch->add_option("--shard", shard, "run shard I of N (I/N)");
+  batch->add_option("--shard", shard, "run shard I of N (I/N, I from 1): every N-th point");
+  bool no_plots = false;
+  batch->add_flag("--no-plots", no_plots, "no plots in report.md");
+
+  std::vector<std::string> merge_dirs;
+  auto* merge = app.add_subcommand("merge", "join the outputs of batch --shard I/N runs");
+  merge->add_option("dirs", merge_dirs, "the shards' output directories")->required();
+  merge->add_option("-o,--output", out, "merged output directory")->required();
+  merge->add_flag("--no-plots", no_plots, "no plots in report.md");
+
+  std::string golden;
+  bool update = false, keep = false;
+  auto* regress = app.add_subcommand("regress", "compare runs with stored goldens");
+  regress->add_option("scenarios", files, "scenario files")->required();
+  regress->add_option("--golden", golden, "golden directory")->required();
+  regress->add_flag("--update", update, "write the goldens from this run (never automatic)");
+  regress->add_option("-j,--jobs", jobs, "parallel workers")->check(CLI::Range(1, 1024));
+  regress->add_flag("--keep", keep, "keep the run's temporary output directory");
 
   auto* gains = app.add_subcommand("gains", "print the controller gains");
   gains->add_option("scenario", file, "scenario file")->required();
@@ -212,7 +256,9 @@ int dispatch(int argc, char** argv) {
     return code == 0 ? 0 : kExitBadInput;
   }
   if (run->parsed()) return cmd_run(file, out, sets, video);
-  if (batch->parsed()) return cmd_batch(files, out);
+  if (batch->parsed()) return cmd_batch(files, out, jobs, resume, shard, !no_plots);
+  if (merge->parsed()) return cmd_merge(merge_dirs, out, !no_plots);
+  if (regress->parsed()) return cmd_regress(files, golden, update, jobs, keep);
   if (gains->parsed()) return cmd_gains(file, sets, as_json);
   if (validate->parsed()) return cmd_validate(files);
   if (ioc->parsed()) return cmd_ioc(file, scenario_for_ioc, out);
