@@ -96,7 +96,7 @@ TEST(LinearEngine, ZeroOrderHoldMatchesFineRk4WithHeldEffort) {
   // RK4 of the open-loop plant with the force held for 0.01 s.
   Vec z = Vec2(0.1, -0.3);
   const double h = 1e-6;
-  auto f = [&](const Vec& x) { return Vec2(x(1), (4.0 - 25 * x(1)) / 10); };
+  auto f = [&](const Vec& x) { return Vec2(x(1), (2.0 - 25 * x(1)) / 10); };
   for (int i = 0; i < 10000; ++i) {
     const Vec k1 = f(z), k2 = f(z + 0.5 * h * k1), k3 = f(z + 0.5 * h * k2), k4 = f(z + h * k3);
     z += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds Release into build/, runs the default experiment (the paper's
+# UR5 experiment in MuJoCo) and the paper's simulations, plots them, renders one video, and
+# prints where everything is. Usage: scripts/demo.sh [RESULTS_DIR]   (default: results/)
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+results="$(realpath -m "${1:-$root/results}")"
+"$root/scripts/deps.sh"
+echo "== building phrisim (Release) into $root/build"
+"$root/scripts/build.sh" "$root/build"
+phrisim="$root/build/phrisim"
+py=/usr/bin/python3
+
+echo "== the paper's UR5 experiment (MuJoCo): 3 controllers x alpha {0.2, 0.5, 0.9}"
+"$phrisim" run "$root/scenarios/ur5/experiment.yaml" -o "$results/ur5_experiment"
+
+echo "== the paper's simulations (Sim 1-3, Fig. 4 sweep) on the exact linear plant"
+"$phrisim" batch "$root"/scenarios/paper/sim1.yaml "$root"/scenarios/paper/sim2.yaml \
+  "$root"/scenarios/paper/sim3.yaml "$root"/scenarios/paper/fig4.yaml -o "$results/paper"
+
+echo "== plots"
+"$py" "$root/scripts/plot_paper.py" "$results/paper" "$results/plots"
+if [ -x "$root/scripts/plot_experiment.py" ] || [ -f "$root/scripts/plot_experiment.py" ]; then
+  "$py" "$root/scripts/plot_experiment.py" "$results/ur5_experiment" "$results/plots" || \
+    echo "(experiment plots skipped)"
+fi
+
+echo "== video of the UR5 run (CGT, alpha 0.5)"
+"$phrisim" render "$root/scenarios/ur5/experiment.yaml" --set 'sweep={}' \
+  --set sim.duration=5 --set 'metrics.windows=[3.5]' -o "$results/ur5_cgt_alpha0.5.mp4" --snapshot 1.5
+
+cat <<MSG
+
+phrisim demo done.
+  UR5 experiment results : $results/ur5_experiment/   (index.csv, one folder per point)
+  paper simulations      : $results/paper/            (sim1, sim2, sim3, fig4)
+  plots (PNG and PDF)    : $results/plots/
+  video                  : $results/ur5_cgt_alpha0.5.mp4   (still: $results/ur5_cgt_alpha0.5.png)
+MSG
