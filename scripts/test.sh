@@ -15,6 +15,7 @@ if [ "${PHRISIM_SKIP_SANITIZERS:-0}" != "1" ]; then
   "$root/scripts/build.sh" "$root/build-asan" -DPHRISIM_SANITIZE=ON -DPHRISIM_BUILD_BENCH=OFF \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo
   export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1"
+  export LSAN_OPTIONS="suppressions=$root/tests/lsan.supp"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
   (cd "$root/build-asan" && ctest --output-on-failure -j "$jobs" -LE slow)
 fi

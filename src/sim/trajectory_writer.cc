@@ -36,16 +36,25 @@ TrajectoryWriter::TrajectoryWriter(const fs::path& path, const TrajectoryColumns
     header_.push_back(cols.engine_extras[i]);
     extra_index_.push_back(static_cast<int>(i));
   }
+  width_ = header_.size();
   file_ = std::fopen(part_.c_str(), "wb");
   if (!file_) throw RunError("cannot write " + part_.string() + ": " + std::strerror(errno));
+  std::string head;
   for (size_t i = 0; i < header_.size(); ++i) {
-    if (i) buf_ += ',';
-    buf_ += header_[i];
+    if (i) head += ',';
+    head += header_[i];
   }
-  buf_ += '\n';
+  head += '\n';
+  if (std::fwrite(head.data(), 1, head.size(), file_) != head.size()) {
+    failed_ = true;
+    write_errno_ = errno;
+  }
+  block_.reserve(kRowsPerBlock * width_);
+  thread_ = std::thread([this] { writer_thread(); });
 }
 
 TrajectoryWriter::~TrajectoryWriter() {
+  stop_writer();
   if (file_) {
     std::fclose(file_);
     std::error_code ec;
@@ -54,50 +63,83 @@ TrajectoryWriter::~TrajectoryWriter() {
 }
 
 void TrajectoryWriter::write(const Sample& s) {
-  append_double(buf_, s.t);
-  auto vec = [&](const Vec& v, int from, int count) {
-    for (int i = 0; i < count; ++i) {
-      buf_ += ',';
-      append_double(buf_, v(from + i));
-    }
-  };
+  block_.push_back(s.t);
   const int n = cols_.dof;
-  vec(s.z, 0, 2 * n);
-  vec(s.u_h, 0, n);
-  vec(s.u_r, 0, n);
-  vec(s.u_h_nominal, 0, n);
-  vec(s.f_meas, 0, n);
+  auto vec = [&](const Vec& v, int count) {
+    for (int i = 0; i < count; ++i) block_.push_back(v(i));
+  };
+  vec(s.z, 2 * n);
+  vec(s.u_h, n);
+  vec(s.u_r, n);
+  vec(s.u_h_nominal, n);
+  vec(s.f_meas, n);
   if (cols_.alpha_active) {
-    buf_ += ',';
-    append_double(buf_, s.alpha);
-    buf_ += ',';
-    buf_ += std::to_string(s.active);
+    block_.push_back(s.alpha);
+    block_.push_back(static_cast<double>(s.active));
   }
-  for (int i : extra_index_) {
-    buf_ += ',';
-    append_double(buf_, static_cast<size_t>(i) < s.extras.size() ? s.extras[i] : 0.0);
-  }
-  buf_ += '\n';
-  if (buf_.size() > (1u << 20)) flush();
+  for (int i : extra_index_)
+    block_.push_back(static_cast<size_t>(i) < s.extras.size() ? s.extras[i] : 0.0);
+  if (block_.size() >= kRowsPerBlock * width_) hand_over_block();
 }
 
-void TrajectoryWriter::flush() {
-  if (!file_ || buf_.empty()) return;
-  if (std::fwrite(buf_.data(), 1, buf_.size(), file_) != buf_.size()) failed_ = true;
-  buf_.clear();
+void TrajectoryWriter::hand_over_block() {
+  if (block_.empty()) return;
+  std::unique_lock lock(mu_);
+  cv_.wait(lock, [&] { return queue_.size() < kMaxQueuedBlocks; });
+  queue_.push_back(std::move(block_));
+  block_ = {};
+  block_.reserve(kRowsPerBlock * width_);
+  cv_.notify_all();
+}
+
+void TrajectoryWriter::writer_thread() {
+  std::string text;
+  for (;;) {
+    std::vector<double> rows;
+    {
+      std::unique_lock lock(mu_);
+      cv_.wait(lock, [&] { return !queue_.empty() || done_; });
+      if (queue_.empty()) return;
+      rows = std::move(queue_.front());
+      queue_.pop_front();
+      cv_.notify_all();
+    }
+    text.clear();
+    for (size_t i = 0; i < rows.size(); ++i) {
+      append_double(text, rows[i]);
+      text += (i + 1) % width_ == 0 ? '\n' : ',';
+    }
+    if (std::fwrite(text.data(), 1, text.size(), file_) != text.size()) {
+      std::lock_guard lock(mu_);
+      failed_ = true;
+      write_errno_ = errno;
+    }
+  }
+}
+
+void TrajectoryWriter::stop_writer() {
+  if (!thread_.joinable()) return;
+  {
+    std::lock_guard lock(mu_);
+    done_ = true;
+  }
+  cv_.notify_all();
+  thread_.join();
 }
 
 void TrajectoryWriter::close() {
-  flush();
+  hand_over_block();
+  stop_writer();
   const bool flush_failed = std::fflush(file_) != 0;
+  const int flush_errno = errno;
   const bool close_failed = std::fclose(file_) != 0;
   file_ = nullptr;
-  if (failed_ || flush_failed || close_failed) {
-    std::error_code ec;
-    fs::remove(part_, ec);
-    throw RunError("cannot write " + path_.string() + ": " + std::strerror(errno));
-  }
   std::error_code ec;
+  if (failed_ || flush_failed || close_failed) {
+    fs::remove(part_, ec);
+    const int e = failed_ ? write_errno_ : flush_errno;
+    throw RunError("cannot write " + path_.string() + ": " + std::strerror(e ? e : EIO));
+  }
   fs::rename(part_, path_, ec);
   if (ec) throw RunError("cannot write " + path_.string() + ": " + ec.message());
 }

@@ -1,10 +1,15 @@
 // Streams samples to trajectory.csv: header t,x_*,v_*,uh_*,ur_*, then the extras; numbers in
-// shortest round-trip form. Written to PATH.part and renamed by close(), so a file under the
-// final name is always complete.
+// shortest round-trip form. Formatting and writing run on a second thread (the loop only copies
+// the row's doubles), so a long run at 1 kHz costs the simulation little. Written to PATH.part
+// and renamed by close(), so a file under the final name is always complete.
 #pragma once
+#include <condition_variable>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "sim/sample.h"
@@ -31,14 +36,27 @@ class TrajectoryWriter {
   const std::vector<std::string>& header() const { return header_; }
 
  private:
-  void flush();
+  static constexpr size_t kRowsPerBlock = 2048;
+  static constexpr size_t kMaxQueuedBlocks = 8;
+  void hand_over_block();
+  void writer_thread();
+  void stop_writer();
+
   std::filesystem::path path_, part_;
   TrajectoryColumns cols_;
   std::vector<std::string> header_;
   std::vector<int> extra_index_;  // engine extras kept (names not already in the header)
+  size_t width_ = 0;              // doubles per row
+  std::vector<double> block_;     // rows not yet handed to the writer thread
+
   std::FILE* file_ = nullptr;
-  std::string buf_;
-  bool failed_ = false;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::deque<std::vector<double>> queue_;
+  bool done_ = false;
+  bool failed_ = false;  // a write failed (set by the writer thread)
+  int write_errno_ = 0;
+  std::thread thread_;
 };
 
 }  // namespace phrisim
