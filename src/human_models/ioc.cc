@@ -461,7 +461,6 @@ void standard_errors(const Game& game, ControllerType type, double alpha, const 
                      const Mat& K_r, double step, IocFit& fit) {
   const Conditions c0(game, type, alpha, gh.K, K_r);
   const Layout L = c0.L;
-  const Solution base = solve_weights_system(build(c0), L, type, {}, false);
   const int nk = static_cast<int>(gh.K.size());
   const int nw = L.nq() + L.nr();
   Mat J(nw, nk);
@@ -472,8 +471,10 @@ void standard_errors(const Game& game, ControllerType type, double alpha, const 
     Kp(k) += h;  // column-major linear index, the order of cov_vecK
     Km(k) -= h;
     const Conditions cp(game, type, alpha, Kp, K_r), cm(game, type, alpha, Km, K_r);
-    const Vec xp = solve_weights_system(build(cp), L, type, base.zero_q, true).x;
-    const Vec xm = solve_weights_system(build(cm), L, type, base.zero_q, true).x;
+    // Without the sign constraints: a weight held at 0 by the active set still reports how
+    // well the data determine it.
+    const Vec xp = solve_weights_system(build(cp), L, type, {}, true).x;
+    const Vec xm = solve_weights_system(build(cm), L, type, {}, true).x;
     J.col(k) = (weights_vector(xp, L) - weights_vector(xm, L)) / (2 * h);
   }
   const Mat cov = J * gh.cov_vecK * J.transpose();

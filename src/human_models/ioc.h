@@ -18,8 +18,9 @@
 // constraints diag Qhh >= 0 by an active set; Rh must come out positive definite, else the
 // gain is not optimal for the assumed game and the fit fails with that reason.
 // Standard errors: delta method, cov(weights) = J cov(K) J', J = d(weights)/d(K_h) by central
-// differences of step (b), cov(K) from the regression residual covariance (white residuals
-// assumed: coloured effort noise makes them optimistic).
+// differences of step (b) without the sign constraints (a weight the active set holds at 0
+// still shows how poorly it is determined), cov(K) from the regression residual covariance
+// (white residuals assumed: coloured effort noise makes them optimistic).
 #pragma once
 #include <filesystem>
 #include <string>
