@@ -33,7 +33,7 @@ ProgressMode BatchProgress::resolve(ProgressMode mode) {
 
 BatchProgress::BatchProgress(ProgressMode mode, size_t total)
     : mode_(resolve(mode)), total_(total), start_(std::chrono::steady_clock::now()), last_(start_) {
-  next_line_at_ = std::max<size_t>(1, total_ / 10);
+  next_line_at_ = step();
 }
 
 BatchProgress::~BatchProgress() { break_line(); }
@@ -73,7 +73,7 @@ void BatchProgress::update(size_t done, size_t failed) {
   // Lines: every 10 % of the points or every 10 s, whichever comes first.
   if (done < next_line_at_ && now - last_ < std::chrono::seconds(10)) return;
   if (done >= total_) return;  // finish() prints the last one
-  while (next_line_at_ <= done) next_line_at_ += std::max<size_t>(1, total_ / 10);
+  while (next_line_at_ <= done) next_line_at_ += step();
   last_ = now;
   std::fprintf(stderr, "batch: %s\n", text(done, failed).c_str());
 }

@@ -1,6 +1,7 @@
 // Progress of a batch on stderr: a bar redrawn in place on a terminal, plain lines every 10 %
 // or 10 s otherwise, nothing under CI (the caller prints the final line).
 #pragma once
+#include <algorithm>
 #include <chrono>
 #include <cstddef>
 #include <string>
@@ -26,6 +27,7 @@ class BatchProgress {
 
  private:
   std::string text(size_t done, size_t failed) const;
+  size_t step() const { return std::max<size_t>(1, (total_ + 9) / 10); }  // 10 % of the points
 
   ProgressMode mode_;
   size_t total_;

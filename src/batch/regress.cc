@@ -367,8 +367,10 @@ int run_regress(const std::vector<LoadedScenario>& files, const RegressOptions& 
   }
   std::printf("regress: %zu point(s), %zu deviating, %zu golden(s) missing", points, deviating,
               missing.size());
-  if (overall_worst.ratio >= 0)
+  if (overall_worst.ratio > 0)
     std::printf("; worst: %s: %s", overall_where.c_str(), describe(overall_worst).c_str());
+  else if (overall_worst.ratio == 0)
+    std::printf("; every compared value equals its golden");
   std::printf("\n");
   if (!missing.empty()) return 2;
   return deviating ? 1 : 0;

@@ -124,8 +124,9 @@ void expect_nothing_half_done(const fs::path& root) {
     const std::string name = e.path().filename().string();
     EXPECT_NE(name.rfind(".tmp-", 0), 0u) << e.path();
     EXPECT_EQ(name.find(".part"), std::string::npos) << e.path();
-    if (e.is_directory() && name.find('=') != std::string::npos)
+    if (e.is_directory() && name.find('=') != std::string::npos) {
       EXPECT_TRUE(fs::exists(e.path() / "summary.json")) << e.path() << " has a final name";
+    }
   }
 }
 
@@ -254,15 +255,13 @@ TEST_F(Batch, ResumeSkipsCompletePointsAndRedoesIncompleteOrChangedOnes) {
 }
 
 TEST_F(Batch, AFailingPointIsRecordedAndTheOthersGoOn) {
-  // An LQR human on a plant it cannot stabilise (K very negative, no damping, tiny weights on
-  // position) is still well-formed; which points fail is whatever the solver says, so the
-  // check is on the contract: failures are in index.csv with a reason, the rest is ok.
+  // An effort weight of 1e-300 is positive (a valid file) but no Riccati solver can use it:
+  // those points fail with the solver's reason, the Rh = 5e-4 ones (the paper's) run.
   write(tmp.path / "fail.yaml", R"(name: fail
-plant: {dof: 1, M: 10, D: 25, K: 0}
 sim: {engine: linear, duration: 1, dt: 0.001}
 sweep:
   controller.type: [cgt, ncgt, lqr]
-  weights.Qhr: [[0, 0], [-1e3, 0]]
+  weights.Rh: [5e-4, 1e-300]
 )");
   const fs::path out = tmp.path / "out";
   const int rc =
@@ -280,8 +279,10 @@ sweep:
     }
   }
   EXPECT_EQ(ok + failed, 6u) << index;
-  EXPECT_GE(ok, 3u) << index;  // the Qhr = 0 points are the paper's, always solvable
-  ASSERT_GE(failed, 1u) << "no point failed: the test needs another failing setting\n" << index;
+  EXPECT_EQ(ok, 3u) << index;
+  EXPECT_EQ(failed, 3u) << index;
+  EXPECT_NE(index.find("weights.Rh=1e-300\",\"cgt\",\"1e-300\",failed"), std::string::npos)
+      << index;
   EXPECT_EQ(rc, 1) << read(log("fail"));
   EXPECT_NE(read(log("fail")).find("batch: failed: fail/"), std::string::npos);
   EXPECT_NE(read(out / "report.md").find("**failed**"), std::string::npos);
@@ -435,7 +436,7 @@ TEST_F(Batch, RegressPassesOnItsOwnGoldensAndReportsInjectedDeviations) {
   json j = json::parse(read(g));
   const auto& cols = j["trajectory"]["columns"];
   const size_t x1 = std::find(cols.begin(), cols.end(), "x_1") - cols.begin();
-  const double t = j["trajectory"]["samples"][7][0].get<double>();
+  const std::string t = j["trajectory"]["samples"][7][0].dump();  // shortest form, as printed
   const double x = j["trajectory"]["samples"][7][x1].get<double>();
   ASSERT_NE(x, 0.0);
   j["trajectory"]["samples"][7][x1] = x * (1 + 1e-6);
@@ -444,9 +445,7 @@ TEST_F(Batch, RegressPassesOnItsOwnGoldensAndReportsInjectedDeviations) {
   const std::string dev = read(log("dev"));
   EXPECT_NE(dev.find("DEVIATION small/controller.alpha=0.3,controller.type=cgt"), std::string::npos)
       << dev;
-  std::ostringstream at;
-  at << "x_1 at t=" << t;
-  EXPECT_NE(dev.find(at.str()), std::string::npos) << dev;
+  EXPECT_NE(dev.find("x_1 at t=" + t + ":"), std::string::npos) << dev;
   // The same deviation within a per-field tolerance kept in the golden passes.
   j["tolerances"]["x_1"] = {{"rtol", 1e-5}, {"atol", 0}};
   write(g, j.dump(1));
