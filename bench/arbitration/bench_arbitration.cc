@@ -126,6 +126,24 @@ void run_ur5_episodes(benchmark::State& state, MakePolicy make) {
   }
   state.SetItemsProcessed(steps);
 }
+// A force-law gain so small that the trajectory stays that of the fixed controller while alpha
+// still changes (and the table is evaluated, the human told) every step: the overhead alone.
+std::unique_ptr<RobotPolicy> force_cgt_tiny(const Scenario& sc, const Game& g) {
+  ArbitrationSpec a = force_spec();
+  a.gain = 1e-5;
+  return std::make_unique<ArbitratedPolicy>(g, ControllerType::cgt,
+                                            AlphaSource::force_law(a, 0.5, g, sc.sim.dt));
+}
+std::unique_ptr<RobotPolicy> switching_tiny(const Scenario& sc, const Game& g) {
+  ArbitrationSpec a = force_spec();
+  a.gain = 1e-5;
+  return std::make_unique<SwitchingPolicy>(g, SwitchingSpec{},
+                                           AlphaSource::force_law(a, 0.5, g, sc.sim.dt));
+}
+void BM_Ur5LoopForceLawTinyGain(benchmark::State& s) { run_ur5_episodes(s, force_cgt_tiny); }
+void BM_Ur5LoopSwitchingTinyGain(benchmark::State& s) { run_ur5_episodes(s, switching_tiny); }
+BENCHMARK(BM_Ur5LoopForceLawTinyGain)->MinTime(2.0);
+BENCHMARK(BM_Ur5LoopSwitchingTinyGain)->MinTime(2.0);
 void BM_Ur5LoopFixed(benchmark::State& s) { run_ur5_episodes(s, fixed_cgt); }
 void BM_Ur5LoopForceLawCgt(benchmark::State& s) { run_ur5_episodes(s, force_cgt); }
 void BM_Ur5LoopSwitching(benchmark::State& s) { run_ur5_episodes(s, switching); }
