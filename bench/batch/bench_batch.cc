@@ -2,6 +2,7 @@
 //   Ur5Sweep/jobs:2 vs Ur5Sweep/jobs:1  (points/s; goal >= 1.8x on 2 cores)
 //   LinearBatch vs LinearRunPoint       (per point; goal: batch machinery < 2 % of a point)
 #include <stdlib.h>
+#include <sys/resource.h>
 
 #include <filesystem>
 
@@ -27,6 +28,19 @@ struct TempDir {
     fs::remove_all(path, ec);
   }
 };
+
+// CPU seconds of the whole process (every thread): robust to other load on a shared machine.
+double process_cpu_s() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return ru.ru_utime.tv_sec + ru.ru_stime.tv_sec +
+         1e-6 * (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+}
+
+void set_cpu_counter(benchmark::State& state, double cpu0, size_t points) {
+  state.counters["cpu_ms/point"] =
+      1e3 * (process_cpu_s() - cpu0) / static_cast<double>(state.iterations() * points);
+}
 
 // The paper's UR5 experiment, 4 alphas x 3 controllers = 12 points of 2 s.
 LoadedScenario ur5_sweep() {
@@ -55,10 +69,12 @@ void Ur5Sweep(benchmark::State& state) {
   opt.progress = ProgressMode::quiet;
   opt.plots = false;
   opt.handle_signals = false;
+  const double cpu0 = process_cpu_s();
   for (auto _ : state) {
     const BatchResult r = run_batch(files, opt);
     if (r.failed) state.SkipWithError("a UR5 point failed");
   }
+  set_cpu_counter(state, cpu0, files[0].points.size());
   state.counters["points/s"] =
       benchmark::Counter(static_cast<double>(state.iterations() * files[0].points.size()),
                          benchmark::Counter::kIsRate);
@@ -76,8 +92,10 @@ void LinearRunPoint(benchmark::State& state) {
   const LoadedScenario file = linear_sweep();
   TempDir tmp;
   RunOptions ropt;
+  const double cpu0 = process_cpu_s();
   for (auto _ : state)
     for (const ScenarioPoint& p : file.points) run_point(p, tmp.path / p.folder, ropt);
+  set_cpu_counter(state, cpu0, file.points.size());
   state.counters["us/point"] =
       benchmark::Counter(static_cast<double>(state.iterations() * file.points.size()),
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
@@ -95,7 +113,9 @@ void LinearBatch(benchmark::State& state) {
   opt.progress = ProgressMode::lines;  // the work of counting; lines go to stderr at 10 % steps
   opt.plots = false;
   opt.handle_signals = false;
+  const double cpu0 = process_cpu_s();
   for (auto _ : state) run_batch(files, opt);
+  set_cpu_counter(state, cpu0, files[0].points.size());
   state.counters["us/point"] =
       benchmark::Counter(static_cast<double>(state.iterations() * files[0].points.size()),
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
