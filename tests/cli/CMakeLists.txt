@@ -10,7 +10,8 @@ if(scipy_missing EQUAL 0)
   add_test(NAME reference_check_scipy
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reference_check.py
                    $<TARGET_FILE:phrisim> ${CMAKE_CURRENT_BINARY_DIR}/reference_check)
-  set_tests_properties(reference_check_scipy PROPERTIES TIMEOUT 900)
+  # Release only (label slow): it runs the binary ~90 times.
+  set_tests_properties(reference_check_scipy PROPERTIES TIMEOUT 900 LABELS slow)
 else()
   message(STATUS "python3-scipy missing: the SciPy reference check is not registered")
 endif()
