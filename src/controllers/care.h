@@ -51,8 +51,9 @@ double care_residual(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, con
 // (a mode closer to the axis than rounding cannot be told from a marginal one).
 bool is_hurwitz(const Mat& A_cl);
 
-// Continuous Lyapunov equation A'X + X A + Q = 0 (A Hurwitz). Throws std::runtime_error if the
-// solve fails.
+// Continuous Lyapunov equation A'X + X A + Q = 0 (A Hurwitz, Q symmetric) by Bartels-Stewart
+// (LAPACK dgees + dtrsyl). Throws std::invalid_argument for bad sizes, non-finite entries or a
+// non-symmetric Q, std::runtime_error if the equation is singular.
 Mat solve_lyapunov(const Mat& A, const Mat& Q);
 
 }  // namespace phrisim
