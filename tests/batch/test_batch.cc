@@ -208,6 +208,25 @@ TEST_F(Batch, OneAndTwoWorkersGiveIdenticalFilesInPointOrder) {
       EXPECT_EQ(read(run / f / file), read(two / "sweep" / f / file)) << f << "/" << file;
 }
 
+TEST_F(Batch, Ur5PointsAreIdenticalWithOneAndTwoWorkers) {
+  // Two workers share one mjModel, each point has its own mjData.
+  write(tmp.path / "ur5.yaml", std::string("extends: ") + PHRISIM_SOURCE_DIR +
+                                   "/scenarios/ur5/experiment.yaml\n" + R"(name: ur5
+sim: {duration: 1}
+metrics: {windows: [1]}
+sweep:
+  controller.type: [cgt, ncgt]
+  controller.alpha: [0.2, 0.9]
+)");
+  const fs::path one = tmp.path / "one", two = tmp.path / "two";
+  ASSERT_EQ(phrisim({"batch", "--no-plots", "-o", one, tmp.path / "ur5.yaml"}, log("one")), 0)
+      << read(log("one"));
+  ASSERT_EQ(
+      phrisim({"batch", "--no-plots", "-j", "2", "-o", two, tmp.path / "ur5.yaml"}, log("two")), 0)
+      << read(log("two"));
+  expect_same_tree(one, two);
+}
+
 TEST_F(Batch, KilledAtRandomMomentsAndResumedEqualsUninterrupted) {
   const auto t0 = std::chrono::steady_clock::now();
   const fs::path ref = reference();
