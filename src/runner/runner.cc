@@ -33,12 +33,9 @@ Game scenario_game(const Scenario& sc) {
 }
 
 ControllerGains solve_scenario_gains(const Scenario& sc, const Game& game) {
-  ControllerGains g = solve_controller(game, sc.controller.type, sc.controller.alpha);
-  if (!g.ok())
-    throw RunError(std::string(to_string(sc.controller.type)) + " controller (alpha " +
-                   fmt_double(sc.controller.alpha) + "): " + to_string(g.status) + ": " +
-                   g.message);
-  return g;
+  // The gains at t = 0 of the policy the run would use (alpha clamped by an arbitration law,
+  // the controller a switching threshold picks); throws RunError when they cannot be solved.
+  return make_robot_policy(sc, game)->gains();
 }
 
 namespace {
@@ -203,6 +200,7 @@ PointOutcome run_point(const ScenarioPoint& point, const fs::path& dir, const Ru
     TrajectoryWriter traj(dir / "trajectory.csv", cols);
     std::unique_ptr<VideoRecorder> video;
     LoopOutputs out;
+    out.stop = opt.stop;
     out.on_output = [&](const Sample& s) { traj.write(s); };
     if (opt.video || sc.video.enabled) {
       video = std::make_unique<VideoRecorder>(sc.video, sc, dir / "video.mp4",
@@ -213,7 +211,7 @@ PointOutcome run_point(const ScenarioPoint& point, const fs::path& dir, const Ru
     const LoopResult r = sim.run(sc, out);
     traj.close();
     if (video) video->finish();
-    summary["status"] = r.ok ? "ok" : "failed";
+    summary["status"] = r.ok ? "ok" : r.interrupted ? "interrupted" : "failed";
     if (!r.ok) summary["reason"] = r.reason;
     summary["solution"] = sim.closed_form ? "closed_form" : "stepped";
     summary["costs"] = costs_json(r.metrics);
@@ -232,6 +230,7 @@ PointOutcome run_point(const ScenarioPoint& point, const fs::path& dir, const Ru
     const auto warnings = sim.engine->warnings();
     if (!warnings.empty()) summary["warnings"] = warnings;
     outcome.ok = r.ok;
+    outcome.interrupted = r.interrupted;
     outcome.reason = r.reason;
   } catch (const RunError& e) {
     summary["status"] = "failed";
@@ -288,7 +287,7 @@ void write_index(const LoadedScenario& file, const std::vector<PointOutcome>& ou
     const PointOutcome& o = outcomes[i];
     csv += quoted(o.folder);
     for (const auto& kv : file.points[i].sweep_values) csv += "," + quoted(kv.second);
-    csv += o.ok ? ",ok" : ",failed";
+    csv += o.ok ? ",ok" : o.interrupted ? ",interrupted" : ",failed";
     for (const std::string& w : windows) {
       const json* c = o.summary.contains("costs") && o.summary["costs"].contains(w)
                           ? &o.summary["costs"][w]
@@ -311,6 +310,7 @@ std::vector<PointOutcome> run_scenario(const LoadedScenario& file, const fs::pat
   std::vector<PointOutcome> outcomes;
   ensure_dir(dir);
   for (size_t i = 0; i < file.points.size(); ++i) {
+    if (opt.stop && opt.stop->load() != 0) break;  // a signal: start no further point
     const ScenarioPoint& p = file.points[i];
     const fs::path pdir = file.has_sweep ? dir / p.folder : dir;
     outcomes.push_back(run_point(p, pdir, opt));
