@@ -18,6 +18,18 @@ if(PHRISIM_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# libFuzzer targets (tests/fuzz, scripts/fuzz.sh): every library instrumented for coverage and
+# ASan + UBSan; clang only, in its own build directory (the main build is GCC).
+option(PHRISIM_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+if(PHRISIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "PHRISIM_FUZZ needs clang: CC=clang-14 CXX=clang++-14 (see scripts/fuzz.sh)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 include(GNUInstallDirs)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -36,6 +48,9 @@ find_library(SLICOT_LIBRARY NAMES slicot REQUIRED)
 # Warnings as errors on our own code only (imported targets' headers are SYSTEM).
 function(phrisim_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Werror -Wno-maybe-uninitialized -Wno-restrict)  # GCC 12 false positives
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")  # the fuzz build: GCC-only -Wno-* are unknown there
+    target_compile_options(${target} PRIVATE -Wno-unknown-warning-option)
+  endif()
 endfunction()
 
 # Where the source tree's data live, for running from the build tree.

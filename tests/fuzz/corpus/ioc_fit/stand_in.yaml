@@ -1,0 +1,3 @@
+# Stand-in fit file: the loader only checks that it exists; human_models parses it.
+ioc:
+  game: cgt

@@ -1,0 +1,5 @@
+extends: base.yaml
+name: child
+#--- base
+extends: child.yaml
+name: base

@@ -1,0 +1,2 @@
+extends: sub/none.yaml
+name: child
