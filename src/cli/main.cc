@@ -15,6 +15,7 @@
 #include "common/numfmt.h"
 #include "human_models/ioc.h"
 #include "runner/runner.h"
+#include "runner/stop_signals.h"
 #include "sim/mujoco/mujoco_scene.h"
 
 namespace phrisim {
@@ -43,7 +44,15 @@ int cmd_run(const std::string& file, const std::string& out, const std::vector<s
   RunOptions opt;
   opt.video = video;
   opt.progress = progress_wanted() && sc.points.size() > 1;
+  StopSignals signals;  // SIGINT/SIGTERM: the running point stops and is marked interrupted
+  opt.stop = &signals.flag();
   const auto outcomes = run_scenario(sc, dir, opt);
+  if (const int sig = signals.signal()) {
+    std::fprintf(stderr, "%s: stopped by %s after %zu of %zu point(s); %s is incomplete\n",
+                 file.c_str(), signal_name(sig), outcomes.size(), sc.points.size(),
+                 dir.string().c_str());
+    return 128 + sig;
+  }
   int failed = 0;
   for (const auto& o : outcomes)
     if (!o.ok) {
@@ -272,6 +281,9 @@ int dispatch(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   using namespace phrisim;
+  // Past a file-size limit (ulimit -f) a write must fail with EFBIG, reported with the path,
+  // instead of SIGXFSZ killing the process and leaving half-written files.
+  std::signal(SIGXFSZ, SIG_IGN);
   try {
     return dispatch(argc, argv);
   } catch (const InputError& e) {

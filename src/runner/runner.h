@@ -1,6 +1,7 @@
 // Running scenario points end to end: solve the gains, build the engine and the human, run the
 // loop, write scenario.resolved.yaml, trajectory.csv, summary.json (and video.mp4).
 #pragma once
+#include <atomic>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -20,11 +21,15 @@ struct RunOptions {
   bool progress = false;  // progress lines on stderr
   // The UR5 scene shared by every point of a batch (immutable); loaded on first use if null.
   std::shared_ptr<const MujocoScene> ur5;
+  // Non-zero (a signal number, see StopSignals) asks the running point to stop: it is written
+  // with status "interrupted" and run_scenario starts no further point.
+  const std::atomic<int>* stop = nullptr;
 };
 
 struct PointOutcome {
   std::string folder;  // relative to the scenario's output dir ("" without a sweep)
   bool ok = false;
+  bool interrupted = false;  // stopped by RunOptions::stop; summary status "interrupted"
   std::string reason;
   nlohmann::ordered_json summary;
 };

@@ -26,6 +26,15 @@ std::vector<long> frame_steps(const std::vector<double>& times, double dt) {
   return steps;
 }
 
+bool stop_requested(const LoopOutputs& out, double t, LoopResult& r) {
+  if (!out.stop || out.stop->load(std::memory_order_relaxed) == 0) return false;
+  r.ok = false;
+  r.interrupted = true;
+  r.reason = "interrupted by signal " + std::to_string(out.stop->load()) + " at t = " +
+             std::to_string(t);
+  return true;
+}
+
 void finish_metrics(LoopResult& r, const std::vector<double>& pos, int n, double out_dt,
                     const Vec& final_state) {
   settling_and_overshoot(pos, n, out_dt, r.metrics.settling_time, r.metrics.overshoot_pct);
@@ -84,6 +93,7 @@ LoopResult run_stepped(const Scenario& sc, const Game& game, RobotPolicy& robot,
     }
     result.t_end = s.t;
     if (k == steps) break;
+    if (stop_requested(out, s.t, result)) break;
     if (!s.u_h.allFinite() || !s.u_r.allFinite()) {
       result.ok = false;
       result.reason = "an effort became NaN or infinite at t = " + std::to_string(s.t);
@@ -143,6 +153,7 @@ LoopResult run_closed_form(const Scenario& sc, const Game& game, const Controlle
     positions.insert(positions.end(), s.z.data(), s.z.data() + n);
     if (out.on_output) out.on_output(s);
     result.t_end = s.t;
+    if (j < samples && stop_requested(out, s.t, result)) break;
   }
   for (double t : out.frame_times) {
     if (!out.on_frame || t > result.t_end) break;

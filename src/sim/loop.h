@@ -2,6 +2,7 @@
 // the engine advances. The loop never throws mid-run: it stops with a reason (NaN, divergence,
 // the engine's own limits) and keeps what was recorded.
 #pragma once
+#include <atomic>
 #include <functional>
 #include <string>
 #include <vector>
@@ -21,11 +22,15 @@ struct LoopOutputs {
   SampleSink on_output;             // every output sample (sim.output_dt), t = 0 .. duration
   SampleSink on_frame;              // video frames, at the steps nearest to `frame_times`
   std::vector<double> frame_times;  // sorted, in [0, duration]
+  // When set and non-zero (a signal number), the loop stops at the next step: ok = false,
+  // interrupted = true. Checked once per step (a relaxed atomic load).
+  const std::atomic<int>* stop = nullptr;
 };
 
 struct LoopResult {
   bool ok = true;
-  std::string reason;  // why the run stopped early
+  bool interrupted = false;  // stopped by LoopOutputs::stop (not a failure of the run itself)
+  std::string reason;        // why the run stopped early
   double t_end = 0;    // time of the last recorded state
   RunMetrics metrics;
 };
