@@ -94,7 +94,8 @@ class Faults : public ::testing::Test {
                      "sim: {engine: linear, duration: " +
                      std::to_string(duration) +
                      ", dt: 0.001}\n"
-                     "metrics: {windows: [1]}\n");
+                     "metrics: {windows: [" +
+                     std::to_string(duration) + "]}\n");
   }
   Result run(const std::vector<std::string>& args, const std::vector<std::string>& env = {}) {
     std::vector<std::string> argv{PHRISIM_BIN};
@@ -265,7 +266,9 @@ TEST_F(Signals, SecondSignalExitsAtOnce) {
   ::kill(pid, SIGTERM);
   ::kill(pid, SIGCONT);
   const Result r = wait_for(pid, dir_ / "stderr.txt");
-  EXPECT_EQ(r.code, 128 + SIGTERM) << r.err;
+  // Which of the two the kernel delivers first is not specified: the exit code is 128 + the
+  // second one.
+  EXPECT_TRUE(r.code == 128 + SIGTERM || r.code == 128 + SIGINT) << r.code << ": " << r.err;
   EXPECT_NE(r.err.find("second signal"), std::string::npos) << r.err;
   // Nothing under a final name: the half-written trajectory stays a .part file.
   EXPECT_FALSE(fs::exists(out / "summary.json"));

@@ -1,6 +1,7 @@
-# expect: refused
-# The human weights nothing and the plant is a free mass: LQR start of the human undefined
-# (no stabilising LQR for Q_h = 0), so NCGT must refuse rather than report a guess.
+# expect: ok
+# The human weights nothing (Q_h = 0) on a free mass: the human's own LQR has no stabilising
+# solution, but a Nash equilibrium exists -- K_h = 0 (a player with no cost does not act) and
+# the robot's LQR gain. phrisim finds it; the test verifies both best responses.
 name: stress_ncgt_one_undetectable
 plant: {dof: 1, M: 10, D: 0, K: 0}
 weights: {Qhh: 0, Qrh: 0, Qrr: [1, 1e-4], Rh: 5e-4, Rr: 5e-4}

@@ -1,5 +1,7 @@
-# expect: ok
-# 2 DOF with a nearly singular mass matrix (condition ~4e12).
+# expect: either
+# 2 DOF with a nearly singular mass matrix (condition ~4e12): solvable in exact arithmetic,
+# but every CARE method loses the stabilising check in double precision, so a refusal with the
+# reason is as right as a verified solution.
 name: stress_nearly_singular_mass
 plant: {dof: 2, M: [[1, 1], [1, 1.000000000001]], D: 25, K: 0}
 task: {z0: [0, 0, 0, 0], ref_h: [1, 0, 0, 0], ref_r: [0.5, 0, 0, 0]}
