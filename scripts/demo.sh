@@ -14,16 +14,16 @@ py=/usr/bin/python3
 echo "== the paper's UR5 experiment (MuJoCo): 3 controllers x alpha {0.2, 0.5, 0.9}"
 "$phrisim" run "$root/scenarios/ur5/experiment.yaml" -o "$results/ur5_experiment"
 
+echo "== the same with the IOC-fitted synthetic human (+1 N noise)"
+"$phrisim" run "$root/scenarios/ur5/experiment_ioc.yaml" -o "$results/ur5_experiment_ioc"
+
 echo "== the paper's simulations (Sim 1-3, Fig. 4 sweep) on the exact linear plant"
 "$phrisim" batch "$root"/scenarios/paper/sim1.yaml "$root"/scenarios/paper/sim2.yaml \
   "$root"/scenarios/paper/sim3.yaml "$root"/scenarios/paper/fig4.yaml -o "$results/paper"
 
 echo "== plots"
 "$py" "$root/scripts/plot_paper.py" "$results/paper" "$results/plots"
-if [ -x "$root/scripts/plot_experiment.py" ] || [ -f "$root/scripts/plot_experiment.py" ]; then
-  "$py" "$root/scripts/plot_experiment.py" "$results/ur5_experiment" "$results/plots" || \
-    echo "(experiment plots skipped)"
-fi
+"$py" "$root/scripts/plot_experiment.py" "$results/ur5_experiment_ioc" -o "$results/plots"
 
 echo "== video of the UR5 run (CGT, alpha 0.5)"
 "$phrisim" render "$root/scenarios/ur5/experiment.yaml" --set 'sweep={}' \
@@ -33,7 +33,8 @@ cat <<MSG
 
 phrisim demo done.
   UR5 experiment results : $results/ur5_experiment/   (index.csv, one folder per point)
+  ... with the IOC human : $results/ur5_experiment_ioc/
   paper simulations      : $results/paper/            (sim1, sim2, sim3, fig4)
-  plots (PNG and PDF)    : $results/plots/
+  plots (PNG and PDF)    : $results/plots/   (sim1-3, fig4, fig5_alpha0.5, fig6_human_cost, eu_table.md)
   video                  : $results/ur5_cgt_alpha0.5.mp4   (still: $results/ur5_cgt_alpha0.5.png)
 MSG
