@@ -139,12 +139,7 @@ PointOutcome run_job(const Job& job, const ScenarioPoint& point, const std::stri
   try {
     remove_tree(job.tmp_dir);
     run_point(point, job.tmp_dir, opt);
-    remove_tree(job.final_dir);
-    std::error_code ec;
-    fs::rename(job.tmp_dir, job.final_dir, ec);
-    if (ec)
-      throw RunError("cannot move " + job.tmp_dir.string() + " to " + job.final_dir.string() +
-                     ": " + ec.message());
+    move_into_place(job.tmp_dir, job.final_dir);
     // The index is made from the summary as written, so a resumed batch writes the same one.
     if (auto o = read_complete_point(job.final_dir, point.folder, hash)) return *o;
     throw RunError("cannot read back " + (job.final_dir / "summary.json").string());
@@ -162,7 +157,7 @@ void check_names(const std::vector<LoadedScenario>& files) {
   std::set<std::string> seen;
   for (const LoadedScenario& f : files) {
     if (f.name == "report.md" || f.name == "plots" || f.name.rfind(".tmp-", 0) == 0 ||
-        std::regex_match(f.name, shard_manifest))
+        f.name.rfind(".old-", 0) == 0 || std::regex_match(f.name, shard_manifest))
       throw InputError(f.path + ": error: the name '" + f.name +
                        "' is reserved for the batch's own files (choose another `name`)");
     if (!seen.insert(f.name).second)
@@ -195,6 +190,7 @@ BatchResult run_batch(const std::vector<LoadedScenario>& files, const BatchOptio
       Job job{f, i, point_dir(root, files[f], p), {}};
       job.tmp_dir = point_tmp_dir(job.final_dir);
       remove_tree(job.tmp_dir);  // left by a killed batch
+      remove_tree(point_old_dir(job.final_dir));
       if (opt.resume) {
         if (auto o =
                 read_complete_point(job.final_dir, p.folder, records[f].points[i].resolved_hash)) {

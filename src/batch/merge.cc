@@ -189,10 +189,7 @@ MergeResult merge_shards(const std::vector<fs::path>& dirs, const fs::path& out,
       std::error_code ec;
       fs::remove_all(tmp, ec);
       link_tree(from, tmp);
-      fs::remove_all(to, ec);
-      fs::rename(tmp, to, ec);
-      if (ec)
-        throw RunError("cannot move " + tmp.string() + " to " + to.string() + ": " + ec.message());
+      move_into_place(tmp, to);
     }
   }
   write_indexes(out, records, outcomes, std::vector<bool>(records.size(), true));

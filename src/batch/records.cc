@@ -36,6 +36,25 @@ void ensure_directory(const fs::path& dir) {
                    (ec ? ec.message() : "not a directory"));
 }
 
+fs::path point_old_dir(const fs::path& final_dir) {
+  return final_dir.parent_path() / (".old-" + final_dir.filename().string());
+}
+
+void move_into_place(const fs::path& tmp, const fs::path& final_dir) {
+  const fs::path old = point_old_dir(final_dir);
+  std::error_code ec;
+  fs::remove_all(old, ec);
+  if (fs::exists(final_dir, ec)) {
+    fs::rename(final_dir, old, ec);
+    if (ec) throw RunError("cannot move " + final_dir.string() + " aside: " + ec.message());
+  }
+  fs::rename(tmp, final_dir, ec);
+  if (ec)
+    throw RunError("cannot move " + tmp.string() + " to " + final_dir.string() + ": " +
+                   ec.message());
+  fs::remove_all(old, ec);
+}
+
 std::vector<FileRecord> file_records(const std::vector<LoadedScenario>& files) {
   std::vector<FileRecord> out;
   for (const LoadedScenario& f : files) {

@@ -56,6 +56,12 @@ void write_indexes(const std::filesystem::path& root, const std::vector<FileReco
 void write_report(const std::filesystem::path& root, const std::vector<FileRecord>& files,
                   const Outcomes& outcomes, bool plots, bool complete);
 
+// Renames the complete folder `tmp` to `final_dir`. An existing `final_dir` is first renamed
+// aside (to its `.old-` sibling, removed afterwards), never deleted in place: a kill at any
+// moment leaves either the old complete folder, no folder, or the new one under the final name.
+void move_into_place(const std::filesystem::path& tmp, const std::filesystem::path& final_dir);
+std::filesystem::path point_old_dir(const std::filesystem::path& final_dir);
+
 std::string read_text_file(const std::filesystem::path& path, bool* ok = nullptr);
 void ensure_directory(const std::filesystem::path& dir);
 

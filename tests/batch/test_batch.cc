@@ -123,6 +123,7 @@ void expect_nothing_half_done(const fs::path& root) {
   for (const auto& e : fs::recursive_directory_iterator(root)) {
     const std::string name = e.path().filename().string();
     EXPECT_NE(name.rfind(".tmp-", 0), 0u) << e.path();
+    EXPECT_NE(name.rfind(".old-", 0), 0u) << e.path();
     EXPECT_EQ(name.find(".part"), std::string::npos) << e.path();
     if (e.is_directory() && name.find('=') != std::string::npos) {
       EXPECT_TRUE(fs::exists(e.path() / "summary.json")) << e.path() << " has a final name";
@@ -237,7 +238,8 @@ TEST_F(Batch, KilledAtRandomMomentsAndResumedEqualsUninterrupted) {
   std::uniform_real_distribution<double> when(0.0, full_s);
   for (int k = 0; k < 5; ++k) {
     std::vector<std::string> args = {"batch", "--no-plots", "-j", "2", "-o", out, sweep, small};
-    if (k > 0) args.insert(args.begin() + 1, "--resume");
+    // Without --resume the complete points of the killed runs are redone over their old folders.
+    if (k % 2 == 1) args.insert(args.begin() + 1, "--resume");
     const pid_t pid = spawn(args, log("killed"));
     std::this_thread::sleep_for(std::chrono::duration<double>(when(rng)));
     ::kill(pid, SIGKILL);
@@ -409,6 +411,14 @@ TEST_F(Batch, SecondSignalExitsAtOnceWithoutHalfFolders) {
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   ::kill(pid, SIGINT);
   EXPECT_EQ(wait_exit(pid), 130) << read(log("twice"));
+  // A point being written may stay in its .tmp- folder; no folder under a final name is partial.
+  for (const auto& e : fs::recursive_directory_iterator(out)) {
+    const std::string name = e.path().filename().string();
+    if (e.is_directory() && name.find('=') != std::string::npos && name[0] != '.') {
+      EXPECT_TRUE(fs::exists(e.path() / "summary.json")) << e.path();
+    }
+  }
+  ASSERT_EQ(phrisim({"batch", "--resume", "--no-plots", "-o", out, sweep}, log("r")), 0);
   expect_nothing_half_done(out);
 }
 
