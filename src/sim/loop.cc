@@ -30,14 +30,14 @@ bool stop_requested(const LoopOutputs& out, double t, LoopResult& r) {
   if (!out.stop || out.stop->load(std::memory_order_relaxed) == 0) return false;
   r.ok = false;
   r.interrupted = true;
-  r.reason = "interrupted by signal " + std::to_string(out.stop->load()) + " at t = " +
-             std::to_string(t);
+  r.reason =
+      "interrupted by signal " + std::to_string(out.stop->load()) + " at t = " + std::to_string(t);
   return true;
 }
 
-void finish_metrics(LoopResult& r, const std::vector<double>& pos, int n, double out_dt,
+void finish_metrics(LoopResult& r, const PositionRecord& pos, double out_dt,
                     const Vec& final_state) {
-  settling_and_overshoot(pos, n, out_dt, r.metrics.settling_time, r.metrics.overshoot_pct);
+  settling_and_overshoot(pos, out_dt, r.metrics.settling_time, r.metrics.overshoot_pct);
   r.metrics.final_state = final_state;
 }
 
@@ -60,8 +60,7 @@ LoopResult run_stepped(const Scenario& sc, const Game& game, RobotPolicy& robot,
   size_t next_frame = 0;
 
   LoopResult result;
-  std::vector<double> positions;
-  positions.reserve(static_cast<size_t>((steps / stride + 1) * n));
+  PositionRecord positions(n);  // bounded memory: spilled to a temporary file on long runs
   Sample s;
   Vec u_h_prev = Vec::Zero(n);
   for (long k = 0; k <= steps; ++k) {
@@ -84,7 +83,7 @@ LoopResult run_stepped(const Scenario& sc, const Game& game, RobotPolicy& robot,
       engine.extra_values(s.extras);
     }
     if (is_output) {
-      positions.insert(positions.end(), s.z.data(), s.z.data() + n);
+      positions.append(s.z.data());
       if (out.on_output) out.on_output(s);
     }
     while (next_frame < frames.size() && frames[next_frame] == k) {
@@ -108,7 +107,7 @@ LoopResult run_stepped(const Scenario& sc, const Game& game, RobotPolicy& robot,
   }
   result.metrics.windows = costs.windows();
   result.metrics.E_u = costs.E_u_total();
-  finish_metrics(result, positions, n, sc.output_dt(), engine.z());
+  finish_metrics(result, positions, sc.output_dt(), engine.z());
   return result;
 }
 
@@ -128,8 +127,7 @@ LoopResult run_closed_form(const Scenario& sc, const Game& game, const Controlle
   v0 << sc.task.z0, 1.0;
 
   LoopResult result;
-  std::vector<double> positions;
-  positions.reserve(static_cast<size_t>((samples + 1) * n));
+  PositionRecord positions(n);
   Sample s;
   s.alpha = robot.alpha;
   s.active = static_cast<int>(robot.type);
@@ -150,7 +148,7 @@ LoopResult run_closed_form(const Scenario& sc, const Game& game, const Controlle
       result.reason = "diverged: |z| exceeded 1e6 at t = " + std::to_string(s.t);
       break;
     }
-    positions.insert(positions.end(), s.z.data(), s.z.data() + n);
+    positions.append(s.z.data());
     if (out.on_output) out.on_output(s);
     result.t_end = s.t;
     if (j < samples && stop_requested(out, s.t, result)) break;
@@ -162,7 +160,7 @@ LoopResult run_closed_form(const Scenario& sc, const Game& game, const Controlle
   }
   result.metrics.windows = closed_form_costs(game, robot, K_h, s_h, sc.task.z0, sc.metrics.windows);
   result.metrics.E_u = 0.0;  // the ideal human's effort is its nominal effort
-  finish_metrics(result, positions, n, out_dt, s.z);
+  finish_metrics(result, positions, out_dt, s.z);
   if (!result.ok) result.metrics.final_state = s.z;
   return result;
 }

@@ -1,6 +1,7 @@
 #include "sim/metrics.h"
 
 #include <cmath>
+#include <limits>
 
 #include "controllers/costs.h"
 
@@ -152,6 +153,78 @@ void settling_and_overshoot(const std::vector<double>& pos, int n, double out_dt
   for (Eigen::Index j = 0; j < P.cols(); ++j) {
     if ((P.col(j) - pf).norm() > band) last_out = j;
     beyond = std::max(beyond, (P.col(j) - p0).dot(dir) - travel);
+  }
+  settling_time = last_out < 0 ? 0.0 : static_cast<double>(last_out + 1) * out_dt;
+  overshoot_pct = 100.0 * beyond / travel;
+}
+
+PositionRecord::~PositionRecord() {
+  if (spill_) std::fclose(spill_);
+}
+
+void PositionRecord::append(const double* p) {
+  // Chunks hold whole samples: kChunk rounded down to a multiple of n.
+  const size_t per_chunk = kChunk - kChunk % static_cast<size_t>(n_);
+  if (current_.capacity() == 0) current_.reserve(per_chunk);
+  current_.insert(current_.end(), p, p + n_);
+  if (samples_ == 0) first_.assign(p, p + n_);
+  last_.assign(p, p + n_);
+  ++samples_;
+  if (current_.size() >= per_chunk) spill_current();
+}
+
+void PositionRecord::spill_current() {
+  if (!spill_tried_) {
+    spill_tried_ = true;
+    spill_ = std::tmpfile();
+  }
+  Chunk c;
+  c.values = current_.size();
+  if (spill_) {
+    const long offset = std::ftell(spill_);
+    if (offset >= 0 && std::fwrite(current_.data(), sizeof(double), c.values, spill_) == c.values) {
+      c.offset = offset;
+    } else {  // keep this chunk in memory; later chunks go to memory too
+      std::fclose(spill_);
+      spill_ = nullptr;
+    }
+  }
+  if (c.offset < 0) c.data = current_;
+  chunks_.push_back(std::move(c));
+  current_.clear();
+}
+
+bool PositionRecord::read_chunk(const Chunk& c, std::vector<double>& buf) const {
+  buf.resize(c.values);
+  return spill_ && std::fflush(spill_) == 0 && std::fseek(spill_, c.offset, SEEK_SET) == 0 &&
+         std::fread(buf.data(), sizeof(double), c.values, spill_) == c.values &&
+         std::fseek(spill_, 0, SEEK_END) == 0;
+}
+
+void settling_and_overshoot(const PositionRecord& pos, double out_dt, double& settling_time,
+                            double& overshoot_pct) {
+  settling_time = 0;
+  overshoot_pct = 0;
+  const int n = pos.dof();
+  if (pos.samples() < 2) return;
+  const Vec p0 = Eigen::Map<const Vec>(pos.first().data(), n);
+  const Vec pf = Eigen::Map<const Vec>(pos.last().data(), n);
+  const double travel = (pf - p0).norm();
+  if (!(travel > 0)) return;
+  const Vec dir = (pf - p0) / travel;
+  const double band = 0.02 * travel;
+  double beyond = 0;
+  long last_out = -1, j = 0;
+  const bool read = pos.for_each_chunk([&](const double* v, size_t count) {
+    const Eigen::Map<const Mat> P(v, n, static_cast<Eigen::Index>(count));
+    for (Eigen::Index k = 0; k < P.cols(); ++k, ++j) {
+      if ((P.col(k) - pf).norm() > band) last_out = j;
+      beyond = std::max(beyond, (P.col(k) - p0).dot(dir) - travel);
+    }
+  });
+  if (!read) {
+    settling_time = overshoot_pct = std::numeric_limits<double>::quiet_NaN();
+    return;
   }
   settling_time = last_out < 0 ? 0.0 : static_cast<double>(last_out + 1) * out_dt;
   overshoot_pct = 100.0 * beyond / travel;

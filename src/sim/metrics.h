@@ -2,6 +2,7 @@
 // overshoot, final state. Costs are integrated exactly for the impedance model: per step with
 // the efforts held (StepCostIntegrator), or in one closed form for an LTI closed loop.
 #pragma once
+#include <cstdio>
 #include <vector>
 
 #include "controllers/controllers.h"
@@ -66,5 +67,66 @@ std::vector<WindowMetrics> closed_form_costs(const Game& g, const ControllerGain
 // sampled positions; `pos` holds n values per sample, samples at t = j * out_dt.
 void settling_and_overshoot(const std::vector<double>& pos, int n, double out_dt,
                             double& settling_time, double& overshoot_pct);
+
+// The sampled positions of a run (n per output sample), for the settling time and overshoot,
+// which need the final position and so a second pass. Kept in memory up to kChunk values, then
+// spilled chunk by chunk to an anonymous temporary file (tmpfile), so that the memory of a long
+// run stays bounded (1 h at 1 kHz is 29 MB per DOF otherwise). A chunk that cannot be spilled
+// stays in memory: the result is exact either way.
+class PositionRecord {
+ public:
+  explicit PositionRecord(int n) : n_(n) {}
+  ~PositionRecord();
+  PositionRecord(const PositionRecord&) = delete;
+  PositionRecord& operator=(const PositionRecord&) = delete;
+
+  void append(const double* p);  // n values
+  int dof() const { return n_; }
+  size_t samples() const { return samples_; }
+  const std::vector<double>& first() const { return first_; }  // the first sample's n values
+  const std::vector<double>& last() const { return last_; }
+  // Calls f(values, count) on consecutive runs of samples, in order (n * count values). Returns
+  // false when spilled data could not be read back.
+  template <class F>
+  bool for_each_chunk(F&& f) const;
+
+  static constexpr size_t kChunk = size_t{1} << 16;  // doubles per chunk (512 kB)
+
+ private:
+  struct Chunk {
+    long offset = -1;  // in the spill file, or -1: `data` holds the values
+    size_t values = 0;
+    std::vector<double> data;
+  };
+  void spill_current();
+  bool read_chunk(const Chunk& c, std::vector<double>& buf) const;
+
+  int n_;
+  size_t samples_ = 0;
+  std::vector<Chunk> chunks_;    // complete chunks, in order
+  std::vector<double> current_;  // the chunk being filled
+  std::vector<double> first_, last_;
+  std::FILE* spill_ = nullptr;
+  bool spill_tried_ = false;
+};
+
+template <class F>
+bool PositionRecord::for_each_chunk(F&& f) const {
+  std::vector<double> buf;
+  for (const Chunk& c : chunks_) {
+    if (c.offset < 0) {
+      f(c.data.data(), c.values / static_cast<size_t>(n_));
+      continue;
+    }
+    if (!read_chunk(c, buf)) return false;
+    f(buf.data(), c.values / static_cast<size_t>(n_));
+  }
+  if (!current_.empty()) f(current_.data(), current_.size() / static_cast<size_t>(n_));
+  return true;
+}
+
+// The same from a record (one pass over it). NaN for both when spilled data are unreadable.
+void settling_and_overshoot(const PositionRecord& pos, double out_dt, double& settling_time,
+                            double& overshoot_pct);
 
 }  // namespace phrisim
