@@ -92,10 +92,17 @@ void LinearRunPoint(benchmark::State& state) {
   const LoadedScenario file = linear_sweep();
   TempDir tmp;
   RunOptions ropt;
-  const double cpu0 = process_cpu_s();
-  for (auto _ : state)
-    for (const ScenarioPoint& p : file.points) run_point(p, tmp.path / p.folder, ropt);
-  set_cpu_counter(state, cpu0, file.points.size());
+  double cpu = 0;
+  for (auto _ : state) {
+    const double c0 = process_cpu_s();
+    for (const ScenarioPoint& p : file.points) run_point(p, tmp.path / "out" / p.folder, ropt);
+    cpu += process_cpu_s() - c0;
+    state.PauseTiming();  // every iteration writes a fresh tree, as a new batch does
+    fs::remove_all(tmp.path / "out");
+    state.ResumeTiming();
+  }
+  state.counters["cpu_ms/point"] =
+      1e3 * cpu / static_cast<double>(state.iterations() * file.points.size());
   state.counters["us/point"] =
       benchmark::Counter(static_cast<double>(state.iterations() * file.points.size()),
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
@@ -108,14 +115,22 @@ void LinearBatch(benchmark::State& state) {
   const std::vector<LoadedScenario> files = {linear_sweep()};
   TempDir tmp;
   BatchOptions opt;
-  opt.out = tmp.path;
+  opt.out = tmp.path / "out";
   opt.jobs = 1;
   opt.progress = ProgressMode::lines;  // the work of counting; lines go to stderr at 10 % steps
   opt.plots = false;
   opt.handle_signals = false;
-  const double cpu0 = process_cpu_s();
-  for (auto _ : state) run_batch(files, opt);
-  set_cpu_counter(state, cpu0, files[0].points.size());
+  double cpu = 0;
+  for (auto _ : state) {
+    const double c0 = process_cpu_s();
+    run_batch(files, opt);
+    cpu += process_cpu_s() - c0;
+    state.PauseTiming();
+    fs::remove_all(opt.out);
+    state.ResumeTiming();
+  }
+  state.counters["cpu_ms/point"] =
+      1e3 * cpu / static_cast<double>(state.iterations() * files[0].points.size());
   state.counters["us/point"] =
       benchmark::Counter(static_cast<double>(state.iterations() * files[0].points.size()),
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
