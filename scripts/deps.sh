@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages phrisim needs, only those missing. Idempotent; needs root (or
-# sudo) only when something is missing.
+# sudo) only when something is missing. `--test` adds what the test suite needs beyond the
+# build: a single-node Slurm with munge (the sharded-batch test).
 set -euo pipefail
 
 PACKAGES=(
@@ -13,6 +14,10 @@ PACKAGES=(
   python3 python3-numpy python3-matplotlib python3-scipy
   clang-format
 )
+
+if [ "${1:-}" = "--test" ]; then
+  PACKAGES+=(slurm-wlm munge)
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

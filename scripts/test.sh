@@ -4,7 +4,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 jobs="$(nproc 2>/dev/null || echo 2)"
-"$root/scripts/deps.sh"
+"$root/scripts/deps.sh" --test
 
 echo "== Release build and tests"
 "$root/scripts/build.sh" "$root/build"
