@@ -230,7 +230,11 @@ class Signals : public Faults {
   void expect_interrupted(int sig, int code) {
     const fs::path out = dir_ / "out";
     const pid_t pid = start_long_run(out);
-    ASSERT_TRUE(wait_until_running(out));
+    if (!wait_until_running(out)) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, nullptr, 0);
+      FAIL() << "the run did not start writing its trajectory";
+    }
     ::kill(pid, sig);
     const Result r = wait_for(pid, dir_ / "stderr.txt");
     EXPECT_EQ(r.code, code) << r.err;
@@ -258,7 +262,11 @@ TEST_F(Signals, SigtermStopsTheRunAndMarksItInterrupted) { expect_interrupted(SI
 TEST_F(Signals, SecondSignalExitsAtOnce) {
   const fs::path out = dir_ / "out";
   const pid_t pid = start_long_run(out);
-  ASSERT_TRUE(wait_until_running(out));
+  if (!wait_until_running(out)) {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, nullptr, 0);
+    FAIL() << "the run did not start writing its trajectory";
+  }
   // Stopped, the process receives both signals before it can act on the first: SIGINT starts
   // the clean stop, SIGTERM (delivered right after) is the second signal.
   ::kill(pid, SIGSTOP);
@@ -287,7 +295,11 @@ TEST_F(Signals, SigintDuringASweepKeepsFinishedPointsAndStartsNoOther) {
   const fs::path out = dir_ / "out";
   const pid_t pid =
       spawn({PHRISIM_BIN, "run", sc.string(), "-o", out.string()}, {}, dir_ / "stderr.txt");
-  ASSERT_TRUE(wait_until_running(out / "sim.duration=2000"));
+  if (!wait_until_running(out / "sim.duration=2000")) {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, nullptr, 0);
+    FAIL() << "the second point did not start";
+  }
   ::kill(pid, SIGINT);
   const Result r = wait_for(pid, dir_ / "stderr.txt");
   EXPECT_EQ(r.code, 130) << r.err;
