@@ -190,6 +190,7 @@ PointOutcome run_point(const ScenarioPoint& point, const fs::path& dir, const Ru
     for (const auto& [key, value] : point.sweep_values) p[key] = sweep_value_json(value);
     summary["point"] = p;
   }
+  double t_reached = -1;
   try {
     Simulation sim(sc, opt);
     summary["controller"] = controller_json(sim.robot);
@@ -200,8 +201,17 @@ PointOutcome run_point(const ScenarioPoint& point, const fs::path& dir, const Ru
     TrajectoryWriter traj(dir / "trajectory.csv", cols);
     std::unique_ptr<VideoRecorder> video;
     LoopOutputs out;
-    out.stop = opt.stop;
-    out.on_output = [&](const Sample& s) { traj.write(s); };
+    // The loop stops on a signal (opt.stop) or, with -1, once the trajectory cannot be written
+    // any more (a full disk would otherwise be found out only at the end of a long run).
+    std::atomic<int> stop{0};
+    out.stop = &stop;
+    out.on_output = [&](const Sample& s) {
+      traj.write(s);
+      if (traj.failed())
+        stop = -1;
+      else if (opt.stop && opt.stop->load(std::memory_order_relaxed) != 0)
+        stop = opt.stop->load();
+    };
     if (opt.video || sc.video.enabled) {
       video = std::make_unique<VideoRecorder>(sc.video, sc, dir / "video.mp4",
                                               shared_reference(sim.robot));
@@ -209,6 +219,7 @@ PointOutcome run_point(const ScenarioPoint& point, const fs::path& dir, const Ru
       out.on_frame = [&](const Sample& s) { video->add_frame(s); };
     }
     const LoopResult r = sim.run(sc, out);
+    t_reached = r.t_end;
     traj.close();
     if (video) video->finish();
     summary["status"] = r.ok ? "ok" : r.interrupted ? "interrupted" : "failed";
@@ -235,6 +246,7 @@ PointOutcome run_point(const ScenarioPoint& point, const fs::path& dir, const Ru
   } catch (const RunError& e) {
     summary["status"] = "failed";
     summary["reason"] = e.what();
+    if (t_reached >= 0) summary["t_end"] = t_reached;  // how far the run got (a write failure)
     outcome.ok = false;
     outcome.reason = e.what();
   }

@@ -3,6 +3,7 @@
 // the row's doubles), so a long run at 1 kHz costs the simulation little. Written to PATH.part
 // and renamed by close(), so a file under the final name is always complete.
 #pragma once
+#include <atomic>
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
@@ -34,6 +35,9 @@ class TrajectoryWriter {
   // Flushes, closes and renames PATH.part to PATH. Throws RunError on any write failure.
   void close();
   const std::vector<std::string>& header() const { return header_; }
+  // True once a write has failed (disk full, file-size limit): close() will throw, so the run
+  // can stop instead of simulating on for nothing.
+  bool failed() const { return failed_.load(std::memory_order_relaxed); }
 
  private:
   static constexpr size_t kRowsPerBlock = 2048;
@@ -54,7 +58,7 @@ class TrajectoryWriter {
   std::condition_variable cv_;
   std::deque<std::vector<double>> queue_;
   bool done_ = false;
-  bool failed_ = false;  // a write failed (set by the writer thread)
+  std::atomic<bool> failed_{false};  // a write failed (set by the writer thread)
   int write_errno_ = 0;
   std::thread thread_;
 };

@@ -170,6 +170,25 @@ TEST_F(Faults, DiskFullDuringTrajectoryIsExit1) {
   expect_no_partial_files(out);
 }
 
+TEST_F(Faults, DiskFullStopsALongRunSoonAfter) {
+  // 2000 s at 1 kHz and a disk full after 100 kB (~1 s of rows): the run stops within a few
+  // blocks of rows instead of simulating the remaining hour, and says how far it got.
+  const fs::path out = dir_ / "out";
+  const Result r =
+      run({"run", scenario(2000, "{model: ideal, noise: {std: 0.5, seed: 3}}").string(), "-o",
+           out.string()},
+          disk_full_env("trajectory.csv", 100000));
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+  ASSERT_TRUE(fs::exists(out / "summary.json"));
+  const auto j = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_EQ(j["status"], "failed");
+  ASSERT_TRUE(j.contains("t_end"));
+  EXPECT_LT(j["t_end"].get<double>(), 100.0);
+  EXPECT_FALSE(fs::exists(out / "trajectory.csv"));
+  expect_no_partial_files(out);
+}
+
 TEST_F(Faults, DiskFullForTheSummaryIsExit1AndNoSummary) {
   const fs::path out = dir_ / "out";
   const Result r =
