@@ -31,7 +31,7 @@ struct LoopResult {
   bool ok = true;
   bool interrupted = false;  // stopped by LoopOutputs::stop (not a failure of the run itself)
   std::string reason;        // why the run stopped early
-  double t_end = 0;    // time of the last recorded state
+  double t_end = 0;          // time of the last recorded state
   RunMetrics metrics;
 };
 

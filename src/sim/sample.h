@@ -8,12 +8,12 @@ namespace phrisim {
 
 struct Sample {
   double t = 0;
-  Vec z;            // [dx; v] (2n): the engine's measured state at t
-  Vec u_h, u_r;     // efforts applied over [t, t + dt)
-  Vec u_h_nominal;  // the ideal human effort for the robot's game, on the true state
-  Vec f_meas;       // the human force as measured (linear engine: = u_h)
-  double alpha = 0.5;   // the Pareto weight used by this row's efforts
-  int active = 0;       // active controller: 0 cgt, 1 lqr, 2 ncgt
+  Vec z;                       // [dx; v] (2n): the engine's measured state at t
+  Vec u_h, u_r;                // efforts applied over [t, t + dt)
+  Vec u_h_nominal;             // the ideal human effort for the robot's game, on the true state
+  Vec f_meas;                  // the human force as measured (linear engine: = u_h)
+  double alpha = 0.5;          // the Pareto weight used by this row's efforts
+  int active = 0;              // active controller: 0 cgt, 1 lqr, 2 ncgt
   std::vector<double> q;       // joint positions (MuJoCo engine; empty otherwise)
   std::vector<double> extras;  // Engine::extra_values() at t
 };
