@@ -12,18 +12,6 @@ namespace phrisim {
 
 namespace {
 
-const char* game_name(ControllerType t) {
-  switch (t) {
-    case ControllerType::cgt:
-      return "cgt";
-    case ControllerType::lqr:
-      return "lqr";
-    case ControllerType::ncgt:
-      return "ncgt";
-  }
-  return "cgt";
-}
-
 std::string num(double x) {
   if (std::isnan(x)) return ".nan";
   if (std::isinf(x)) return x > 0 ? ".inf" : "-.inf";
@@ -99,7 +87,7 @@ std::string scenario_to_yaml(const Scenario& s) {
   line("  Rrh: " + mat(w.Rrh));
   const ControllerSpec& c = s.controller;
   line("controller:");
-  line(std::string("  type: ") + (c.switching ? "switching" : game_name(c.type)));
+  line(std::string("  type: ") + (c.switching ? "switching" : to_string(c.type)));
   if (c.alpha_schedule.empty()) {
     line("  alpha: " + num(c.alpha));
   } else {
@@ -116,8 +104,8 @@ std::string scenario_to_yaml(const Scenario& s) {
          ", rate_limit: " + num(a.rate_limit) + "}");
   }
   const SwitchingSpec& sw = c.switch_spec;
-  line(std::string("  switching: {human_leads: ") + game_name(sw.human_leads) +
-       ", robot_leads: " + game_name(sw.robot_leads) + ", threshold: " + num(sw.threshold) +
+  line(std::string("  switching: {human_leads: ") + to_string(sw.human_leads) +
+       ", robot_leads: " + to_string(sw.robot_leads) + ", threshold: " + num(sw.threshold) +
        ", hysteresis: " + num(sw.hysteresis) + ", blend: " + num(sw.blend) + "}");
   const HumanSpec& h = s.human;
   line("human:");
@@ -131,7 +119,7 @@ std::string scenario_to_yaml(const Scenario& s) {
   line("  saturation: " + num(h.saturation));
   line("  rate_limit: " + num(h.rate_limit));
   std::string belief;
-  if (h.belief.type) belief += std::string("type: ") + game_name(*h.belief.type);
+  if (h.belief.type) belief += std::string("type: ") + to_string(*h.belief.type);
   if (h.belief.alpha) belief += (belief.empty() ? "" : ", ") + ("alpha: " + num(*h.belief.alpha));
   line("  belief: {" + belief + "}");
   const SimSpec& sim = s.sim;
