@@ -1,6 +1,5 @@
 #include "batch/batch.h"
 
-#include <pthread.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -11,6 +10,7 @@
 #include <ctime>
 #include <deque>
 #include <mutex>
+#include <optional>
 #include <regex>
 #include <set>
 #include <thread>
@@ -19,6 +19,7 @@
 #include "batch/records.h"
 #include "common/error.h"
 #include "runner/runner.h"
+#include "runner/stop_signals.h"
 #include "sim/mujoco/mujoco_scene.h"
 
 namespace phrisim {
@@ -66,59 +67,6 @@ int batch_exit_code(const BatchResult& r) {
 
 namespace {
 
-// SIGINT/SIGTERM without a handler: the signals are blocked in the constructing thread (and so
-// in every thread started after it) and a watcher thread takes them with sigtimedwait. The
-// first asks the batch to stop; the second exits at once (temporary folders never carry a final
-// name, so nothing half-done looks complete).
-class SignalWatcher {
- public:
-  explicit SignalWatcher(bool enabled) : enabled_(enabled) {
-    if (!enabled_) return;
-    sigemptyset(&set_);
-    sigaddset(&set_, SIGINT);
-    sigaddset(&set_, SIGTERM);
-    pthread_sigmask(SIG_BLOCK, &set_, &old_);
-    thread_ = std::thread([this] { watch(); });
-  }
-  ~SignalWatcher() {
-    if (!enabled_) return;
-    done_ = true;
-    thread_.join();
-    // A signal that arrived since the last wait must not be lost: act on it as the default
-    // action would once the mask is restored, unless one was already handled.
-    pthread_sigmask(SIG_SETMASK, &old_, nullptr);
-  }
-  SignalWatcher(const SignalWatcher&) = delete;
-  SignalWatcher& operator=(const SignalWatcher&) = delete;
-
-  int signal() const { return signal_.load(); }
-
- private:
-  void watch() {
-    const timespec tick{0, 50 * 1000 * 1000};
-    while (!done_) {
-      const int sig = sigtimedwait(&set_, nullptr, &tick);
-      if (sig <= 0) continue;
-      if (signal_.load() != 0) {
-        static const char msg[] = "\nphrisim: second signal: exiting now\n";
-        [[maybe_unused]] ssize_t n = ::write(STDERR_FILENO, msg, sizeof msg - 1);
-        ::_exit(128 + sig);
-      }
-      signal_ = sig;
-      std::fprintf(stderr,
-                   "\nphrisim: %s: finishing the running points, then stopping (send it again "
-                   "to exit at once)\n",
-                   sig == SIGINT ? "SIGINT" : "SIGTERM");
-    }
-  }
-
-  bool enabled_;
-  sigset_t set_{}, old_{};
-  std::atomic<bool> done_{false};
-  std::atomic<int> signal_{0};
-  std::thread thread_;
-};
-
 struct Job {
   size_t file = 0, point = 0;
   fs::path final_dir, tmp_dir;
@@ -138,7 +86,11 @@ PointOutcome run_job(const Job& job, const ScenarioPoint& point, const std::stri
   failed.folder = point.folder;
   try {
     remove_tree(job.tmp_dir);
-    run_point(point, job.tmp_dir, opt);
+    const PointOutcome o = run_point(point, job.tmp_dir, opt);
+    if (o.interrupted) {  // abandoned: never under a final name, redone by --resume
+      remove_tree(job.tmp_dir);
+      return o;
+    }
     move_into_place(job.tmp_dir, job.final_dir);
     // The index is made from the summary as written, so a resumed batch writes the same one.
     if (auto o = read_complete_point(job.final_dir, point.folder, hash)) return *o;
@@ -222,7 +174,14 @@ BatchResult run_batch(const std::vector<LoadedScenario>& files, const BatchOptio
 
   // Workers take jobs in order; the calling thread collects outcomes, draws the progress and
   // rewrites the indexes (at most once a second, and at the end).
-  SignalWatcher signals(opt.handle_signals);
+  // SIGINT/SIGTERM: the running points stop (abandoned, their temporary folders removed), no
+  // new point starts; a second signal exits at once.
+  std::optional<StopSignals> signals;
+  if (opt.handle_signals) {
+    signals.emplace();
+    run_opt.stop = &signals->flag();
+  }
+  auto stop_signal = [&] { return signals ? signals->signal() : 0; };
   std::mutex mutex;
   std::condition_variable cv;
   std::deque<std::pair<size_t, PointOutcome>> finished;
@@ -262,11 +221,12 @@ BatchResult run_batch(const std::vector<LoadedScenario>& files, const BatchOptio
     std::unique_lock<std::mutex> lock(mutex);
     for (;;) {
       cv.wait_for(lock, std::chrono::milliseconds(100));
-      if (signals.signal() && !stop) stop = true;
+      if (stop_signal() && !stop) stop = true;
       while (!finished.empty()) {
         auto [j, o] = std::move(finished.front());
         finished.pop_front();
         const Job& job = jobs[j];
+        if (o.interrupted) continue;  // not done
         ++done;
         if (!o.ok) {
           ++failed_now;
@@ -287,7 +247,7 @@ BatchResult run_batch(const std::vector<LoadedScenario>& files, const BatchOptio
   progress.finish(done, failed_now);
   result.ran = done;
   result.failed += failed_now;
-  result.signal = signals.signal();
+  result.signal = stop_signal();
 
   if (!opt.shard.active()) {
     std::fill(dirty.begin(), dirty.end(), true);
