@@ -134,6 +134,18 @@ double optimality_error(const Mat& Acl, const Mat& W, const Mat& R, const Mat& B
   return static_cast<double>((lhs - rhs).norm() / scale);
 }
 
+// Relative CARE residual of the P solving the Lyapunov equation of the reported gain:
+// ||A'P + P A - P B R^-1 B' P + Q|| over the sum of the terms' norms (CGT joint, LQR each).
+double care_residual(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, const Mat& K) {
+  const LMat P = lyapunov(A - B * K, Q + K.transpose() * R * K);
+  const LMat a = A.cast<long double>(), b = B.cast<long double>(), q = Q.cast<long double>();
+  const LMat G = b * R.cast<long double>().inverse() * b.transpose();
+  const LMat t1 = a.transpose() * P, t2 = P * a, t3 = P * G * P;
+  const long double scale = t1.norm() + t2.norm() + t3.norm() + q.norm();
+  if (scale == 0) return 0;
+  return static_cast<double>((t1 + t2 - t3 + q).norm() / scale);
+}
+
 // The gains of `summary` solve `g`'s game: a list of failures ("" when none).
 std::string verify_gains(const Game& g, const nlohmann::json& controller) {
   std::ostringstream bad;
@@ -156,6 +168,8 @@ std::string verify_gains(const Game& g, const nlohmann::json& controller) {
     const Mat Qgt = Qh + Qr;
     const double e = optimality_error(Acl, Qgt + K.transpose() * R * K, R, B, K);
     if (!(e < kTol)) bad << "joint gain not optimal (relative error " << e << "); ";
+    const double res = care_residual(g.A, B, Qgt, R, K);
+    if (!(res < kTol)) bad << "joint CARE residual " << res << "; ";
     // z_ref: Q_gt z_ref = Q_h ref_h + Q_r ref_r (the right side is in the range of Q_gt).
     const Vec z_ref = [&] {
       Vec v(controller["z_ref"].size());
@@ -174,6 +188,10 @@ std::string verify_gains(const Game& g, const nlohmann::json& controller) {
     const double er = optimality_error(Ar, Qr + Kr.transpose() * g.Rr * Kr, g.Rr, g.B, Kr);
     if (!(eh < kTol)) bad << "human LQR gain not optimal (" << eh << "); ";
     if (!(er < kTol)) bad << "robot LQR gain not optimal (" << er << "); ";
+    const double rh = care_residual(g.A, g.B, Qh, g.Rh, Kh),
+                 rr = care_residual(g.A, g.B, Qr, g.Rr, Kr);
+    if (!(rh < kTol)) bad << "human CARE residual " << rh << "; ";
+    if (!(rr < kTol)) bad << "robot CARE residual " << rr << "; ";
   } else {  // ncgt: each gain the best response to the other on the joint closed loop
     if (!(max_real_eig(Acl) < 0)) bad << "Nash closed loop not Hurwitz; ";
     const Mat Wh = Qh + Kh.transpose() * g.Rh * Kh + Kr.transpose() * g.Rhr * Kr;
