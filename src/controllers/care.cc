@@ -203,9 +203,11 @@ void finish(const CareProblem& pb, CareResult& r, const CareOptions& opt) {
   r.stabilising = certified || re < -1e3 * kEps * Acl.norm();
   if (!r.stabilising) {
     r.status = SolveStatus::not_stabilising;
+    // The margin scales with ||A - B K||: an eigenvalue within rounding of the axis does not count.
     r.message = r.method + ": A - B K has an eigenvalue with real part " + num(re) +
-                " (not in the open left half plane): (A, B) is not stabilisable or (Q, A) not "
-                "detectable";
+                " (not left of -1e3 eps ||A - B K|| = " + num(-1e3 * kEps * Acl.norm()) +
+                "): (A, B) is not stabilisable, (Q, A) not detectable, or the problem is too "
+                "badly scaled";
   } else if (!(r.residual <= opt.residual_tol)) {
     r.status = SolveStatus::inaccurate;
     r.message = r.method + ": relative residual " + num(r.residual) + " above tolerance " +
