@@ -76,6 +76,9 @@ class Faults : public ::testing::Test {
     fs::create_directories(dir_);
   }
   void TearDown() override {
+    // Mounts a failed test may have left (no-ops otherwise).
+    ::umount2((dir_ / "ro").c_str(), MNT_DETACH);
+    ::umount2((dir_ / "tiny").c_str(), MNT_DETACH);
     std::error_code ec;
     fs::remove_all(dir_, ec);
   }
@@ -134,6 +137,29 @@ TEST_F(Faults, OutputBelowARegularFileIsExit1NamingThePath) {
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.err.find(out.string()), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(Faults, ReadOnlyOutputDirectoryIsExit1NamingThePath) {
+  // A read-only bind mount stops root too (EROFS); skipped where mounting is not permitted.
+  const fs::path ro = dir_ / "ro";
+  fs::create_directories(ro);
+  if (::mount(ro.c_str(), ro.c_str(), nullptr, MS_BIND, nullptr) != 0)
+    GTEST_SKIP() << "cannot bind-mount here (" << std::strerror(errno)
+                 << "); OutputBelowARegularFile covers an unwritable output path";
+  if (::mount(nullptr, ro.c_str(), nullptr, MS_REMOUNT | MS_BIND | MS_RDONLY, nullptr) != 0) {
+    ::umount(ro.c_str());
+    GTEST_SKIP() << "cannot remount read-only (" << std::strerror(errno) << ")";
+  }
+  // The output directory itself read-only, and a new one below it.
+  const Result in_place = run({"run", scenario(0.1).string(), "-o", ro.string()});
+  const Result below = run({"run", scenario(0.1).string(), "-o", (ro / "out").string()});
+  ::umount(ro.c_str());
+  EXPECT_EQ(in_place.code, 1) << in_place.err;
+  EXPECT_NE(in_place.err.find(ro.string()), std::string::npos) << in_place.err;
+  EXPECT_NE(in_place.err.find("Read-only file system"), std::string::npos) << in_place.err;
+  EXPECT_EQ(below.code, 1) << below.err;
+  EXPECT_NE(below.err.find((ro / "out").string()), std::string::npos) << below.err;
+  EXPECT_TRUE(fs::is_empty(ro));
 }
 
 TEST_F(Faults, FileSizeLimitIsExit1AndTrajectoryNotLeftUnderItsName) {
