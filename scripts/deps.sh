@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages phrisim needs, only those missing. Idempotent; needs root (or
 # sudo) only when something is missing. `--test` adds what the test suite needs beyond the
-# build: a single-node Slurm with munge (the sharded-batch test).
+# build: a single-node Slurm with munge (the sharded-batch test); `--fuzz` adds clang-14.
 set -euo pipefail
 
 PACKAGES=(
@@ -17,6 +17,8 @@ PACKAGES=(
 
 if [ "${1:-}" = "--test" ]; then
   PACKAGES+=(slurm-wlm munge)
+elif [ "${1:-}" = "--fuzz" ]; then  # scripts/fuzz.sh: clang's libFuzzer
+  PACKAGES+=(clang-14 libclang-rt-14-dev)
 fi
 
 missing=()

@@ -15,6 +15,7 @@ shift || true
 build="${PHRISIM_FUZZ_BUILD:-$root/build-fuzz}"
 jobs="${PHRISIM_JOBS:-2}"
 
+"$root/scripts/deps.sh" --fuzz
 for tool in clang-14 clang++-14; do
   command -v "$tool" >/dev/null || { echo "fuzz: $tool missing (apt-get install clang-14 libclang-rt-14-dev)" >&2; exit 2; }
 done
