@@ -1,9 +1,10 @@
 // The UR5 closed loop against bare mj_step on the same model with the same external force.
 // The closed loop runs 5 s episodes (5000 steps at 1 kHz) of the paper's experiment from the
-// start pose; bare mj_step holds the start pose's gravity torques under the same 5 N push and is
-// reset every 0.2 s, before the drifting arm reaches a joint limit (which would add constraint
-// work). Resets are not timed.
-// Report: items_per_second of each (steps/s), their ratio, and steps/s / 1000 = real-time factor.
+// start pose (argument 1), or of the 6-DOF task of scenarios/ur5/six_dof.yaml (argument 6); bare
+// mj_step holds the start pose's gravity torques under the same 5 N push and is reset every 0.2 s,
+// before the drifting arm reaches a joint limit (which would add constraint work). Resets are not
+// timed. Report: items_per_second of each (steps/s), their ratio, and steps/s / 1000 = real-time
+// factor.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -40,6 +41,31 @@ Scenario experiment() {
   return sc;
 }
 
+// scenarios/ur5/six_dof.yaml: position and orientation, the human 0.25 m along x, 0.1 m along y
+// and 0.4 rad about z, the robot 0.1 m along x.
+Scenario six_dof() {
+  Scenario sc;
+  auto diag = [](std::initializer_list<double> v) {
+    Vec d(static_cast<Eigen::Index>(v.size()));
+    Eigen::Index i = 0;
+    for (double x : v) d(i++) = x;
+    return Mat(d.asDiagonal());
+  };
+  sc.plant = Plant{diag({10, 10, 10, 0.5, 0.5, 0.5}), diag({25, 25, 25, 1.25, 1.25, 1.25}),
+                   Mat::Zero(6, 6)};
+  sc.task.z0 = Vec::Zero(12);
+  sc.task.ref_h = Vec::Zero(12);
+  sc.task.ref_h.head(6) << 0.25, 0.1, 0, 0, 0, 0.4;
+  sc.task.ref_r = Vec::Zero(12);
+  sc.task.ref_r(0) = 0.1;
+  const Mat Q = diag({1, 1, 1, 0.5, 0.5, 0.5, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4});
+  const Mat R = diag({5e-4, 5e-4, 5e-4, 5e-2, 5e-2, 5e-2});
+  sc.weights = Weights{Q, Mat::Zero(12, 12), Mat::Zero(12, 12), Q, R, R, Mat(), Mat()};
+  sc.sim.engine = "mujoco";
+  sc.sim.axes = {"x", "y", "z", "rx", "ry", "rz"};
+  return sc;
+}
+
 void BM_BareMjStep(benchmark::State& state) {
   const auto scene = load_ur5_scene();
   const mjModel* m = scene->model();
@@ -68,13 +94,13 @@ BENCHMARK(BM_BareMjStep)->MinTime(2.0);
 
 void BM_ClosedLoopStep(benchmark::State& state) {
   const auto scene = load_ur5_scene();
-  const Scenario sc = experiment();
+  const Scenario sc = state.range(0) == 6 ? six_dof() : experiment();
   const Game g = make_game(sc.plant, sc.weights, sc.task.ref_h, sc.task.ref_r);
   const ControllerGains gains = solve_controller(g, ControllerType::cgt, 0.5);
   auto engine = std::make_unique<MujocoEngine>(scene, sc);
   // Samples go to a memory buffer, as the trajectory writer's buffer would hold them.
   std::vector<double> buffer;
-  buffer.reserve(static_cast<size_t>(kEpisode) * 40);
+  buffer.reserve(static_cast<size_t>(kEpisode) * 80);
   Sample s;
   long k = 0;
   for (auto _ : state) {
@@ -87,9 +113,9 @@ void BM_ClosedLoopStep(benchmark::State& state) {
     engine->extra_values(s.extras);
     buffer.push_back(s.t);
     buffer.insert(buffer.end(), s.z.data(), s.z.data() + s.z.size());
-    buffer.push_back(s.u_h(0));
-    buffer.push_back(s.u_r(0));
-    buffer.push_back(s.f_meas(0));
+    buffer.insert(buffer.end(), s.u_h.data(), s.u_h.data() + s.u_h.size());
+    buffer.insert(buffer.end(), s.u_r.data(), s.u_r.data() + s.u_r.size());
+    buffer.insert(buffer.end(), s.f_meas.data(), s.f_meas.data() + s.f_meas.size());
     buffer.insert(buffer.end(), s.extras.begin(), s.extras.end());
     if (!engine->step(s.u_h, s.u_r)) {
       state.SkipWithError(engine->failure_reason().c_str());
@@ -105,7 +131,7 @@ void BM_ClosedLoopStep(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_ClosedLoopStep)->MinTime(2.0);
+BENCHMARK(BM_ClosedLoopStep)->Arg(1)->Arg(6)->MinTime(2.0);
 
 }  // namespace
 }  // namespace phrisim

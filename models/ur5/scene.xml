@@ -31,7 +31,7 @@
 
   <default>
     <geom contype="0" conaffinity="0"/>
-    <joint type="hinge" axis="0 0 1" armature="0" damping="0"/>
+    <joint type="hinge" axis="0 0 1" armature="0.1" damping="0"/>
     <motor ctrllimited="true"/>
   </default>
 

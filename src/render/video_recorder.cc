@@ -55,9 +55,12 @@ RenderSetup make_setup(const VideoSpec& spec, const Scenario& sc, const Vec& sha
   r.quality = spec.quality;
   r.pose = mujoco ? RenderSetup::Pose::arm : RenderSetup::Pose::cart;
   const int n = sc.dof();
-  if (mujoco && n == 1) {
-    const std::string& a = sc.sim.axis;
-    r.task_axes.push_back({a == "x" ? 1.0 : 0.0, a == "y" ? 1.0 : 0.0, a == "z" ? 1.0 : 0.0});
+  if (mujoco) {
+    // Position axes of the base frame; a rotation axis moves no marker (zero vector).
+    const std::vector<std::string> axes =
+        n == 1 ? std::vector<std::string>{sc.sim.axis} : sc.sim.axes;
+    for (const std::string& a : axes)
+      r.task_axes.push_back({a == "x" ? 1.0 : 0.0, a == "y" ? 1.0 : 0.0, a == "z" ? 1.0 : 0.0});
     r.axes_frame_bodies = {"base", "base_link"};
   } else {
     for (int i = 0; i < std::min(n, 3); ++i) {

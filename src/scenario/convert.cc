@@ -1,6 +1,7 @@
 #include "scenario/convert.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -261,6 +262,42 @@ class Converter {
                      "' (expected one of: " + join(allowed) + ")");
   }
 
+  // sim.axes: the task coordinates of the MuJoCo engine, one distinct name per DOF. Default:
+  // [sim.axis] in 1 DOF, else the first dof names of x, y, z, rx, ry, rz. With more than one DOF
+  // sim.axis is not used (files that set it for the linear engine stay valid).
+  std::vector<std::string> task_axes(const YNode* sim, int n, const std::string& axis) const {
+    static const std::vector<std::string> names = {"x", "y", "z", "rx", "ry", "rz"};
+    const YNode* axis_n = get(sim, "axis");
+    const YNode* axes_n = get(sim, "axes");
+    if (!axes_n) {
+      if (n == 1) return {axis};
+      return std::vector<std::string>(names.begin(), names.begin() + n);
+    }
+    const std::string want =
+        "a list of " + std::to_string(n) +
+        " distinct names of x, y, z, rx, ry, rz (plant.dof = " + std::to_string(n) + ")";
+    if (!axes_n->is_seq())
+      fail(axes_n->loc, "sim.axes: expected " + want + ", got " + describe(*axes_n));
+    if (static_cast<int>(axes_n->items.size()) != n)
+      fail(axes_n->loc, "sim.axes has " + std::to_string(axes_n->items.size()) +
+                            " entries (expected " + want + ")");
+    std::vector<std::string> axes;
+    for (const YNode& item : axes_n->items) {
+      const std::string name = item.is_scalar() ? item.text : std::string();
+      if (std::find(names.begin(), names.end(), name) == names.end())
+        fail(item.loc, "sim.axes: unknown axis " +
+                           (item.is_scalar() ? "'" + shorten(name) + "'" : describe(item)) +
+                           " (expected one of: x, y, z, rx, ry, rz)");
+      if (std::find(axes.begin(), axes.end(), name) != axes.end())
+        fail(item.loc, "sim.axes: axis '" + name + "' appears twice (expected " + want + ")");
+      axes.push_back(name);
+    }
+    if (n == 1 && axis_n && axes[0] != axis)
+      fail(axes_n->loc, "sim.axes [" + axes[0] + "] contradicts sim.axis: " + axis +
+                            " (expected one of them, or the same axis)");
+    return axes;
+  }
+
   ControllerType game_type(const YNode* map, const std::string& key, const std::string& sec,
                            ControllerType def) const {
     const std::string t = choice(map, key, sec,
@@ -494,6 +531,8 @@ Scenario convert_scenario(const YNode& root, const std::string& source_file,
     }
   }
   s.sim.axis = c.choice(sim, "axis", "sim", "x", {"x", "y", "z"});
+  s.sim.axes = c.task_axes(sim, n, s.sim.axis);
+  if (n == 1) s.sim.axis = s.sim.axes[0];  // the two agree in 1 DOF
   const YNode* sensor = c.section(sim, *schema.child("sim"), "sensor", "sim.sensor");
   s.sim.sensor.noise_std = c.number_or(sensor, "noise_std", "sim.sensor", 0.0, Range::nonneg);
   s.sim.sensor.bias = c.number_or(sensor, "bias", "sim.sensor", 0.0, Range::any);

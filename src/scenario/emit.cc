@@ -129,6 +129,9 @@ std::string scenario_to_yaml(const Scenario& s) {
   line("  dt: " + num(sim.dt));
   line("  output_dt: " + num(sim.output_dt));
   line("  axis: " + sim.axis);
+  std::string axes;
+  for (const std::string& a : sim.axes) axes += (axes.empty() ? "" : ", ") + a;
+  line("  axes: [" + axes + "]");
   line("  sensor: {noise_std: " + num(sim.sensor.noise_std) + ", bias: " + num(sim.sensor.bias) +
        ", filter_tau: " + num(sim.sensor.filter_tau) + ", deadband: " + num(sim.sensor.deadband) +
        ", seed: " + std::to_string(sim.sensor.seed) + "}");
@@ -220,6 +223,7 @@ std::string scenario_difference(const Scenario& a, const Scenario& b) {
       dd(a.sim.dt, b.sim.dt, "sim.dt"),
       dd(a.sim.output_dt, b.sim.output_dt, "sim.output_dt"),
       d(a.sim.axis == b.sim.axis, "sim.axis"),
+      d(a.sim.axes == b.sim.axes, "sim.axes"),
       dd(a.sim.sensor.noise_std, b.sim.sensor.noise_std, "sim.sensor.noise_std"),
       dd(a.sim.sensor.bias, b.sim.sensor.bias, "sim.sensor.bias"),
       dd(a.sim.sensor.filter_tau, b.sim.sensor.filter_tau, "sim.sensor.filter_tau"),

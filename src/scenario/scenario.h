@@ -86,6 +86,10 @@ struct SimSpec {
   double dt = 0.001;              // s
   double output_dt = 0.0;         // s; 0 = dt (the loader always fills in the value it means)
   std::string axis = "x";         // mujoco, 1-DOF task: x | y | z (base frame)
+  // mujoco: the task coordinates, one per DOF (base frame): x y z = position, rx ry rz = the
+  // rotation vector of the orientation relative to the start pose. The loader fills it in
+  // ([axis] in 1 DOF); the engine reads `axis` in 1 DOF and `axes` otherwise.
+  std::vector<std::string> axes = {"x"};
   SensorSpec sensor;
 };
 

@@ -180,10 +180,37 @@ TEST(ScenarioBad, NestingAndAliasLimitsAreExactlyAtTheStatedValues) {
 TEST(ScenarioBad, UnknownKeysListTheAllowedOnes) {
   EXPECT_ERROR(text("sim:\n  dT: 0.001\n"), "t.yaml:2:3: error: ",
                "unknown key 'dT' in sim (expected one of: engine, duration, dt, output_dt, axis, "
-               "sensor)");
+               "axes, sensor)");
   EXPECT_ERROR(text("controller:\n  arbitration: {lw: force}\n"), "t.yaml:2:17: error: ",
                "in controller.arbitration (expected one of: law, gain, alpha_min, alpha_max, "
                "rate_limit)");
+}
+
+TEST(ScenarioSimAxes, DefaultsFollowTheDofAndErrorsPointAtTheValue) {
+  using V = std::vector<std::string>;
+  EXPECT_EQ(one("sim: {axis: y}\n").sim.axes, V{"y"});
+  EXPECT_EQ(one("sim: {axes: [z]}\n").sim.axes, V{"z"});
+  EXPECT_EQ(one("sim: {axes: [z]}\n").sim.axis, "z");  // the two agree in 1 DOF
+  EXPECT_EQ(one("sim: {axis: z, axes: [z]}\n").sim.axis, "z");
+  EXPECT_EQ(one("plant: {dof: 3}\n").sim.axes, (V{"x", "y", "z"}));
+  EXPECT_EQ(one("plant: {dof: 6}\n").sim.axes, (V{"x", "y", "z", "rx", "ry", "rz"}));
+  EXPECT_EQ(one("plant: {dof: 2}\nsim: {axes: [rz, x]}\n").sim.axes, (V{"rz", "x"}));
+  // sim.axis is not used beyond 1 DOF (files that set it for the linear engine stay valid).
+  EXPECT_EQ(one("plant: {dof: 2}\nsim:\n  axis: y\n").sim.axes, (V{"x", "y"}));
+  EXPECT_ERROR(text("plant: {dof: 2}\nsim: {axes: [x]}\n"), "t.yaml:2:13: error: ",
+               "sim.axes has 1 entries (expected a list of 2 distinct names");
+  EXPECT_ERROR(text("plant: {dof: 2}\nsim: {axes: [x, w]}\n"),
+               "t.yaml:2:17: error: ", "unknown axis 'w' (expected one of: x, y, z, rx, ry, rz)");
+  EXPECT_ERROR(text("plant: {dof: 2}\nsim: {axes: [ry, ry]}\n"),
+               "t.yaml:2:18: error: ", "axis 'ry' appears twice");
+  EXPECT_ERROR(text("sim: {axes: x}\n"), "t.yaml:1:13: error: ", "sim.axes: expected a list");
+  EXPECT_ERROR(text("sim: {axis: y, axes: [x]}\n"),
+               "t.yaml:1:22: error: ", "sim.axes [x] contradicts sim.axis: y");
+  // The resolved YAML reproduces the axes.
+  const LoadedScenario l = text("plant: {dof: 2}\nsim: {axes: [y, rx]}\n");
+  const std::string& yaml = l.points.at(0).resolved_yaml;
+  EXPECT_NE(yaml.find("axes: [y, rx]"), std::string::npos) << yaml;
+  EXPECT_EQ(one(yaml).sim.axes, (V{"y", "rx"}));
 }
 
 TEST(ScenarioBad, SweepTooLarge) {
@@ -235,6 +262,7 @@ TEST(ScenarioDefaults, PaperValuesWhenNothingIsWritten) {
   EXPECT_EQ(s.sim.output_dt, 0.001);
   EXPECT_EQ(s.output_dt(), 0.001);
   EXPECT_EQ(s.sim.axis, "x");
+  EXPECT_EQ(s.sim.axes, std::vector<std::string>{"x"});
   EXPECT_EQ(s.sim.sensor.seed, 2u);
   EXPECT_EQ(s.metrics.windows, std::vector<double>{10.0});
   EXPECT_FALSE(s.video.enabled);

@@ -1,20 +1,27 @@
 // phrisim's `mujoco` engine: the UR5 in MuJoCo moved in admittance (impedance) mode.
 //
+// Task coordinates (sim.axis in 1 DOF, sim.axes otherwise; base frame): x, y, z are the handle
+// site's displacement from its start pose; rx, ry, rz the rotation vector phi of its orientation
+// relative to the start pose, R = Exp(phi) R0. Their rates are the linear velocity and
+// dphi/dt = J_l(phi)^-1 omega (J_l the left Jacobian of SO(3)), so z = [x; dx/dt] exactly.
+// The efforts along x, y, z are forces (N) and along rx, ry, rz torques (N m) on the handle.
+//
 // Each step (sim.dt, MuJoCo's timestep):
-//  1. the human's effort u_h is applied as a real force on the handle (xfrc_applied, at the
-//     handle's centre of mass = the sensor site), along sim.axis of the base frame;
-//  2. the admittance law M a + D v + K x = F_meas + u_r integrates the reference along the axis
-//     exactly over the step (Admittance, zero-order hold); F_meas is the force sensor's reading,
-//     which MuJoCo produces one step late (it is computed with the accelerations);
+//  1. the human's effort u_h is applied as a real wrench on the handle (xfrc_applied, at the
+//     handle's centre of mass = the sensor site), along the task axes;
+//  2. the admittance law M a + D v + K x = F_meas + u_r integrates the reference exactly over
+//     the step (Admittance, zero-order hold); F_meas is the force/torque sensor's reading in the
+//     task coordinates, which MuJoCo produces one step late (it is computed with the
+//     accelerations);
 //  3. the Cartesian target at the end of the step is the start pose moved by the reference
-//     along the axis, the other five directions held at the start pose;
+//     along the task axes, every other direction held at the start pose;
 //  4. the joint velocity that reaches it, through a damped pseudo-inverse of the site Jacobian,
 //     is integrated into the joint reference; computed-torque control (mass matrix and bias
 //     forces from MuJoCo, the measured wrench compensated) puts the joints on that reference at
 //     the end of the step (deadbeat: MuJoCo's semi-implicit Euler step is known exactly);
 //  5. torque motors apply it within the UR5's ratings; MuJoCo steps.
-// z() is the handle's displacement from its start pose along the axis and its velocity, as
-// MuJoCo reports them (not the admittance's own state).
+// z() is the handle's pose and rate in task coordinates as MuJoCo reports them (not the
+// admittance's own state).
 #pragma once
 #include <array>
 #include <memory>
@@ -34,7 +41,8 @@ namespace phrisim {
 
 // Limits beyond which a run stops with a reason.
 struct MujocoLimits {
-  double max_travel = 0.8;           // m, |displacement| along the axis (workspace)
+  double max_travel = 0.8;           // m, |displacement| along the task axes (workspace)
+  double max_rotation = 1.5;         // rad, |phi| along the task's rotation axes
   double joint_margin = 0.01;        // rad, distance kept from each joint's range limits
   double min_manipulability = 0.2;   // fraction of the start pose's sqrt(det(J J')) (singularity)
   double max_position_error = 2e-3;  // m, tracking error of the Cartesian target
@@ -45,14 +53,14 @@ struct MujocoLimits {
 
 class MujocoEngine : public Engine {
  public:
-  // Throws InputError for a scenario this engine cannot run (dof != 1, bad axis, bad sensor
-  // keys) and RunError when the start state cannot be reached.
+  // Throws InputError for a scenario this engine cannot run (axes that do not match the DOF,
+  // bad sensor keys) and RunError when the start state cannot be reached.
   MujocoEngine(std::shared_ptr<const MujocoScene> scene, const Scenario& sc,
                const MujocoLimits& limits = {});
 
-  int dof() const override { return 1; }
+  int dof() const override { return n_; }
   Vec z() const override { return z_; }
-  Vec f_meas() const override { return f_axis_; }
+  Vec f_meas() const override { return f_task_; }
   bool step(const Vec& u_h, const Vec& u_r) override;
   std::string failure_reason() const override { return failure_; }
   std::vector<std::string> extra_columns() const override;
@@ -64,12 +72,16 @@ class MujocoEngine : public Engine {
   const mjModel* model() const { return m_; }
   const mjData* data() const { return d_.get(); }
   const Admittance& admittance() const { return admittance_; }
-  const Eigen::Vector3d& axis() const { return axis_; }
+  // The world direction of task axis i (position or rotation axis, see is_rotation).
+  const Eigen::Vector3d& axis(int i = 0) const { return axes_[static_cast<size_t>(i)]; }
+  bool is_rotation(int i) const { return rotation_[static_cast<size_t>(i)]; }
   const Eigen::Vector3d& start_position() const { return p0_; }
   const Eigen::Matrix3d& start_orientation() const { return R0_; }
   Eigen::Vector3d site_position() const { return pos_; }
   Eigen::Matrix3d site_orientation() const { return R_; }
-  const Eigen::Vector3d& measured_force() const { return f_world_; }  // base frame
+  // The measured human wrench at the handle site (world frame), sensor imperfections included.
+  const Eigen::Vector3d& measured_force() const { return f_world_; }
+  const Eigen::Vector3d& measured_torque() const { return t_world_; }
   const Eigen::Matrix<double, 6, 1>& torques() const { return tau_; }
   long steps() const { return steps_; }
 
@@ -78,6 +90,8 @@ class MujocoEngine : public Engine {
   void read_force();   // the sensor's reading (after mj_step2)
   bool check_state();  // limits, NaN, MuJoCo warnings
   bool fail(std::string reason);
+  // The Cartesian target for task coordinates x (n): position and orientation.
+  void target_pose(const Vec& x, Eigen::Vector3d& p, Eigen::Matrix3d& R) const;
 
   std::shared_ptr<const MujocoScene> scene_;
   MjModelPtr own_model_;  // a copy when sim.dt differs from the scene's timestep
@@ -89,14 +103,17 @@ class MujocoEngine : public Engine {
   Admittance admittance_;
   double h_ = 0.001;
 
-  Eigen::Vector3d axis_ = Eigen::Vector3d::UnitX();
-  std::string axis_name_ = "x";
+  int n_ = 1;
+  std::vector<Eigen::Vector3d> axes_;  // world directions of the task axes
+  std::vector<bool> rotation_;         // task axis i is a rotation axis
+  bool has_rotation_ = false;
+  std::string axes_text_ = "x";  // for messages
   Eigen::Vector3d p0_, base_pos_;
   Eigen::Matrix3d R0_, base_R_;
   double manip0_ = 1;
 
   // The current state, as read after mj_step1.
-  Eigen::Vector3d pos_, vel_;
+  Eigen::Vector3d pos_, vel_, omega_;
   Eigen::Matrix3d R_;
   Eigen::Matrix<double, 6, 6> J_;  // handle site: rows linear (world), angular (world)
   Eigen::Matrix<double, 6, 1> q_, qd_, tau_;
@@ -107,11 +124,10 @@ class MujocoEngine : public Engine {
   std::mt19937_64 rng_;
   std::normal_distribution<double> noise_{0.0, 1.0};
   double filter_gain_ = 1;  // 1 - exp(-dt / tau), or 1 without a filter
-  double filtered_ = 0;
-  bool filter_started_ = false;
-  Eigen::Vector3d f_world_ = Eigen::Vector3d::Zero();
-  Vec f_axis_ = Vec::Zero(1);
-  Vec f_in_ = Vec::Zero(1);  // admittance input
+  Vec filtered_ = Vec::Zero(1);
+  Eigen::Vector3d f_world_ = Eigen::Vector3d::Zero(), t_world_ = Eigen::Vector3d::Zero();
+  Vec f_task_ = Vec::Zero(1);  // the measured wrench in task coordinates
+  Vec f_in_ = Vec::Zero(1);    // admittance input
 
   std::string failure_;
   long steps_ = 0;
