@@ -34,7 +34,7 @@ const char* to_string(ControllerType t) {
   return "unknown";
 }
 
-Game make_game(const Plant& plant, const Weights& w, const Vec& ref_h, const Vec& ref_r) {
+PlantStateSpace plant_state_space(const Plant& plant) {
   const auto n = plant.M.rows();
   if (n < 1 || n > 6)
     throw std::invalid_argument("plant.M must be n x n with 1 <= n <= 6 (got " + dims(plant.M) +
@@ -46,6 +46,20 @@ Game make_game(const Plant& plant, const Weights& w, const Vec& ref_h, const Vec
   if ((plant.M - plant.M.transpose()).norm() > 1e-12 * plant.M.norm() ||
       M_llt.info() != Eigen::Success)
     throw std::invalid_argument("plant.M must be symmetric positive definite");
+  const Mat Minv = M_llt.solve(Mat::Identity(n, n));
+  PlantStateSpace ss;
+  ss.A = Mat::Zero(2 * n, 2 * n);
+  ss.A.topRightCorner(n, n).setIdentity();
+  ss.A.bottomLeftCorner(n, n) = -Minv * plant.K;
+  ss.A.bottomRightCorner(n, n) = -Minv * plant.D;
+  ss.B = Mat::Zero(2 * n, n);
+  ss.B.bottomRows(n) = Minv;
+  return ss;
+}
+
+Game make_game(const Plant& plant, const Weights& w, const Vec& ref_h, const Vec& ref_r) {
+  PlantStateSpace ss = plant_state_space(plant);
+  const auto n = plant.M.rows();
   const auto ns = 2 * n;
   Game g;
   g.w = w;
@@ -72,13 +86,8 @@ Game make_game(const Plant& plant, const Weights& w, const Vec& ref_h, const Vec
   if (!ref_h.allFinite() || !ref_r.allFinite())
     throw std::invalid_argument("references have non-finite entries");
 
-  const Mat Minv = M_llt.solve(Mat::Identity(n, n));
-  g.A = Mat::Zero(ns, ns);
-  g.A.topRightCorner(n, n).setIdentity();
-  g.A.bottomLeftCorner(n, n) = -Minv * plant.K;
-  g.A.bottomRightCorner(n, n) = -Minv * plant.D;
-  g.Bh = Mat::Zero(ns, n);
-  g.Bh.bottomRows(n) = Minv;
+  g.A = std::move(ss.A);
+  g.Bh = std::move(ss.B);
   g.Br = g.Bh;
   g.ref_h = ref_h;
   g.ref_r = ref_r;

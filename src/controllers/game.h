@@ -33,8 +33,15 @@ struct Game {
   int dof() const { return static_cast<int>(Bh.cols()); }
 };
 
-// A = [[0, I], [-M^-1 K, -M^-1 D]], B_h = B_r = [[0], [M^-1]]. Throws std::invalid_argument
-// naming the matrix whose size does not fit.
+// The plant as z' = A z + B u with u = u_h + u_r: A = [[0, I], [-M^-1 K, -M^-1 D]],
+// B = [[0], [M^-1]] (M^-1 by Cholesky). Throws std::invalid_argument naming the matrix whose
+// size does not fit, or when M is not symmetric positive definite.
+struct PlantStateSpace {
+  Mat A, B;  // 2n x 2n, 2n x n
+};
+PlantStateSpace plant_state_space(const Plant& plant);
+
+// The game on that plant: B_h = B_r = B.
 Game make_game(const Plant& plant, const Weights& w, const Vec& ref_h, const Vec& ref_r);
 
 // Q_h = alpha Q_hh + (1-alpha) Q_rh, Q_r = alpha Q_hr + (1-alpha) Q_rr, Q_gt = Q_h + Q_r.

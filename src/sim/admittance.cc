@@ -1,8 +1,8 @@
 #include "sim/admittance.h"
 
-#include <unsupported/Eigen/MatrixFunctions>
-
 #include "common/error.h"
+#include "controllers/game.h"
+#include "sim/linear_engine.h"
 
 namespace phrisim {
 
@@ -27,23 +27,14 @@ Admittance::Admittance(const Mat& M, const Mat& D, const Mat& K, double dt)
     throw InputError("admittance: dt must be positive and finite");
   if ((M - M.transpose()).norm() > 1e-12 * M.norm())
     throw InputError("admittance: M must be symmetric");
-  Eigen::LLT<Mat> llt(M);
-  if (llt.info() != Eigen::Success) throw InputError("admittance: M must be positive definite");
-  const Mat Minv = llt.solve(Mat::Identity(n_, n_));
-
-  // exp([[A, B], [0, 0]] dt) = [[Ad, Bd], [0, I]] with A = [[0, I], [-M^-1 K, -M^-1 D]],
-  // B = [[0], [M^-1]].
-  const int nz = 2 * n_;
-  Mat F = Mat::Zero(nz + n_, nz + n_);
-  F.block(0, n_, n_, n_).setIdentity();
-  F.block(n_, 0, n_, n_) = -Minv * K;
-  F.block(n_, n_, n_, n_) = -Minv * D;
-  F.block(n_, nz, n_, n_) = Minv;
-  const Mat E = (F * dt).exp();
-  Ad_ = E.topLeftCorner(nz, nz);
-  Bd_ = E.block(0, nz, nz, n_);
-  s_ = Vec::Zero(nz);
-  next_ = Vec::Zero(nz);
+  if (Eigen::LLT<Mat>(M).info() != Eigen::Success)
+    throw InputError("admittance: M must be positive definite");
+  const PlantStateSpace ss = plant_state_space(Plant{M, D, K});
+  ZohSystem d = zoh_discretise(ss.A, ss.B, dt);
+  Ad_ = std::move(d.Ad);
+  Bd_ = std::move(d.Bd);
+  s_ = Vec::Zero(2 * n_);
+  next_ = Vec::Zero(2 * n_);
 }
 
 void Admittance::reset() { s_.setZero(); }

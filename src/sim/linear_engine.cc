@@ -6,19 +6,22 @@ namespace phrisim {
 
 Mat expm(const Mat& F, double h) { return (F * h).exp(); }
 
+ZohSystem zoh_discretise(const Mat& A, const Mat& B, double h) {
+  // One exponential of [[A, B], [0, 0]] h = [[Ad, Bd], [0, I]] (exact zero-order hold).
+  const auto nz = A.rows(), nu = B.cols();
+  Mat F = Mat::Zero(nz + nu, nz + nu);
+  F.topLeftCorner(nz, nz) = A;
+  F.topRightCorner(nz, nu) = B;
+  const Mat E = expm(F, h);
+  return {E.topLeftCorner(nz, nz), E.topRightCorner(nz, nu)};
+}
+
 LinearEngine::LinearEngine(const Plant& plant, const Vec& z0, double dt)
     : n_(plant.dof()), z_(z0), last_u_h_(Vec::Zero(plant.dof())) {
-  // Phi and Gamma from one exponential of [[A, B], [0, 0]] (exact ZOH discretisation).
-  const int n = n_;
-  const Mat Minv = plant.M.inverse();
-  Mat F = Mat::Zero(3 * n, 3 * n);
-  F.block(0, n, n, n).setIdentity();
-  F.block(n, 0, n, n) = -Minv * plant.K;
-  F.block(n, n, n, n) = -Minv * plant.D;
-  F.block(n, 2 * n, n, n) = Minv;
-  const Mat E = expm(F, dt);
-  Phi_ = E.topLeftCorner(2 * n_, 2 * n_);
-  Gamma_ = E.topRightCorner(2 * n_, n_);
+  const PlantStateSpace ss = plant_state_space(plant);
+  ZohSystem d = zoh_discretise(ss.A, ss.B, dt);
+  Phi_ = std::move(d.Ad);
+  Gamma_ = std::move(d.Bd);
 }
 
 bool LinearEngine::step(const Vec& u_h, const Vec& u_r) {

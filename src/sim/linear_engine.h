@@ -26,6 +26,12 @@ class LinearEngine : public Engine {
 // exp(F h) for the augmented systems used by the engine, the loop and the metrics.
 Mat expm(const Mat& F, double h);
 
+// z' = A z + B u with u held over each step of h: z_{k+1} = Ad z_k + Bd u_k, exactly.
+struct ZohSystem {
+  Mat Ad, Bd;
+};
+ZohSystem zoh_discretise(const Mat& A, const Mat& B, double h);
+
 // The state bound beyond which a run counts as diverged.
 constexpr double kDivergenceBound = 1e6;
 

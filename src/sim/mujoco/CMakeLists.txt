@@ -6,6 +6,6 @@ add_library(phrisim_mujoco
   mujoco_engine.cc
   ur5_urdf.cc)
 target_include_directories(phrisim_mujoco PUBLIC ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(phrisim_mujoco PUBLIC phrisim_common Eigen3::Eigen mujoco::mujoco
+target_link_libraries(phrisim_mujoco PUBLIC phrisim_sim phrisim_common Eigen3::Eigen mujoco::mujoco
                                      PRIVATE urdfdom::urdfdom_model)
 phrisim_warnings(phrisim_mujoco)
