@@ -1,5 +1,6 @@
-# Headless video: OpenGL contexts (OSMesa linked directly; EGL loaded with dlopen only when
-# chosen), the MuJoCo scene with overlays, and H.264/MP4 encoding on a second thread.
+# Headless video: OpenGL contexts (libOSMesa, or libEGL when chosen, loaded with dlopen on the
+# first video: only the header of OSMesa is needed here), the MuJoCo scene with overlays, and
+# H.264/MP4 encoding on a second thread.
 add_library(phrisim_render
   gl_context.cc
   gl_context_osmesa.cc
@@ -11,5 +12,6 @@ add_library(phrisim_render
 target_include_directories(phrisim_render PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(phrisim_render
   PUBLIC phrisim_common Eigen3::Eigen
-  PRIVATE mujoco::mujoco PkgConfig::OSMESA PkgConfig::LIBAV Threads::Threads ${CMAKE_DL_LIBS})
+  PRIVATE mujoco::mujoco PkgConfig::LIBAV Threads::Threads ${CMAKE_DL_LIBS})
+target_include_directories(phrisim_render SYSTEM PRIVATE ${OSMESA_INCLUDE_DIRS})
 phrisim_warnings(phrisim_render)
