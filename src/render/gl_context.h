@@ -1,6 +1,6 @@
-// Headless OpenGL contexts that MuJoCo's renderer (mjr_makeContext) accepts: OSMesa (linked
-// directly) and EGL surfaceless/pbuffer (libEGL loaded with dlopen only when chosen, so the
-// OSMesa path never loads it).
+// Headless OpenGL contexts that MuJoCo's renderer (mjr_makeContext) accepts: OSMesa and EGL
+// surfaceless/pbuffer, each library loaded with dlopen only when its backend is first used (so
+// the OSMesa path never loads libEGL, and runs without a video load neither).
 #pragma once
 #include <memory>
 #include <string>
