@@ -21,9 +21,14 @@ echo "== the paper's simulations (Sim 1-3, Fig. 4 sweep) on the exact linear pla
 "$phrisim" batch "$root"/scenarios/paper/sim1.yaml "$root"/scenarios/paper/sim2.yaml \
   "$root"/scenarios/paper/sim3.yaml "$root"/scenarios/paper/fig4.yaml -o "$results/paper"
 
+echo "== the Cartesian game in 6 DOF on the UR5 (position and orientation), and the linear model"
+"$phrisim" run "$root/scenarios/ur5/six_dof.yaml" -o "$results/ur5_six_dof"
+"$phrisim" run "$root/scenarios/ur5/six_dof.yaml" --set sim.engine=linear -o "$results/ur5_six_dof_linear"
+
 echo "== plots"
 "$py" "$root/scripts/plot_paper.py" "$results/paper" "$results/plots"
 "$py" "$root/scripts/plot_experiment.py" "$results/ur5_experiment_ioc" -o "$results/plots"
+"$py" "$root/scripts/plot_six_dof.py" "$results/ur5_six_dof" "$results/ur5_six_dof_linear" -o "$results/plots"
 
 echo "== video of the UR5 run (CGT, alpha 0.5)"
 "$phrisim" render "$root/scenarios/ur5/experiment.yaml" --set 'sweep={}' \
@@ -35,6 +40,7 @@ phrisim demo done.
   UR5 experiment results : $results/ur5_experiment/   (index.csv, one folder per point)
   ... with the IOC human : $results/ur5_experiment_ioc/
   paper simulations      : $results/paper/            (sim1, sim2, sim3, fig4)
-  plots (PNG and PDF)    : $results/plots/   (sim1-3, fig4, fig5_alpha0.5, fig6_human_cost, eu_table.md)
+  UR5 in 6 DOF           : $results/ur5_six_dof/      (and the linear model: ur5_six_dof_linear/)
+  plots (PNG and PDF)    : $results/plots/   (sim1-3, fig4, fig5_alpha0.5, fig6_human_cost, eu_table.md, six_dof)
   video                  : $results/ur5_cgt_alpha0.5.mp4   (still: $results/ur5_cgt_alpha0.5.png)
 MSG
