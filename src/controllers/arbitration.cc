@@ -29,6 +29,8 @@ void set_gains(const GainTable& table, double alpha, InterpolatedGains& scratch,
     out.z_ref = scratch.s_h;
   else
     out.z_ref.resize(0);
+  out.G_h.resize(0, 0);  // not interpolated: the table moves the set-points (set_references)
+  out.G_r.resize(0, 0);
   out.P_h.resize(0, 0);
   out.P_r.resize(0, 0);
   out.A_cl.resize(0, 0);
@@ -91,8 +93,18 @@ AlphaSource AlphaSource::schedule(std::vector<std::pair<double, double>> points)
   return s;
 }
 
+namespace {
+// Unit vector from ref_r's position part to ref_h's (zero when they coincide).
+Vec push_direction(const Vec& ref_h, const Vec& ref_r) {
+  const Eigen::Index n = ref_h.size() / 2;
+  const Vec d = ref_h.head(n) - ref_r.head(n);
+  const double norm = d.norm();
+  return norm > 0 ? Vec(d / norm) : Vec(Vec::Zero(n));
+}
+}  // namespace
+
 AlphaSource AlphaSource::force_law(const ArbitrationSpec& law, double alpha0, const Game& g,
-                                   double dt) {
+                                   double dt, const std::vector<Vec>& later_ref_h) {
   if (law.law != "force")
     throw InputError("controller.arbitration.law: unknown law '" + law.law + "' (expected force)");
   if (!(law.alpha_min > 0 && law.alpha_max < 1 && law.alpha_min <= law.alpha_max))
@@ -110,13 +122,19 @@ AlphaSource AlphaSource::force_law(const ArbitrationSpec& law, double alpha0, co
   s.gain_ = law.gain;
   s.rate_limit_ = law.rate_limit;
   s.dt_ = dt;
-  const int n = g.dof();
-  const Vec d = g.ref_h.head(n) - g.ref_r.head(n);
-  const double norm = d.norm();
-  s.direction_ = norm > 0 ? Vec(d / norm) : Vec(Vec::Zero(n));
+  s.direction_ = push_direction(g.ref_h, g.ref_r);
+  bool can_push = !s.direction_.isZero(0);
+  for (const Vec& r : later_ref_h) {
+    if (r.size() != g.ref_r.size()) throw InputError("task.ref_h_schedule: a target of wrong size");
+    can_push = can_push || !push_direction(r, g.ref_r).isZero(0);
+  }
   // A law that cannot move alpha is a constant.
-  if (s.gain_ == 0 || s.rate_limit_ == 0 || norm == 0) s.lo_ = s.hi_ = s.alpha0_;
+  if (s.gain_ == 0 || s.rate_limit_ == 0 || !can_push) s.lo_ = s.hi_ = s.alpha0_;
   return s;
+}
+
+void AlphaSource::set_references(const Vec& ref_h, const Vec& ref_r) {
+  if (kind_ == Kind::force) direction_ = push_direction(ref_h, ref_r);
 }
 
 double AlphaSource::update(long k, double t, const Vec& u_h_prev) {
@@ -177,6 +195,13 @@ void ArbitratedPolicy::update(long k, double t, const Vec&, const Vec& u_h_prev)
   if (changed_) set_gains(table_, a, scratch_, gains_);
 }
 
+void ArbitratedPolicy::set_references(const Vec& ref_h, const Vec& ref_r) {
+  source_.set_references(ref_h, ref_r);
+  table_.set_references(ref_h, ref_r);
+  set_gains(table_, gains_.alpha, scratch_, gains_);
+  changed_ = true;
+}
+
 Vec ArbitratedPolicy::effort(const Vec& z) const { return gains_.u_r(z); }
 
 // ---- SwitchingPolicy -----------------------------------------------------------------------
@@ -215,7 +240,20 @@ void SwitchingPolicy::update(long k, double t, const Vec&, const Vec& u_h_prev) 
   if (weight_now_ <= 0) weight_at_switch_ = weight_now_ = 0;
   changed_ = switched || a != gains_.alpha;
   if (changed_) set_gains(table_of(human_leads_), a, scratch_, gains_);
-  if (weight_now_ > 0) table_of(!human_leads_).eval_robot(a, K_prev_, s_prev_);
+  blended_out_robot(a);
+}
+
+void SwitchingPolicy::blended_out_robot(double alpha) {
+  if (weight_now_ > 0) table_of(!human_leads_).eval_robot(alpha, K_prev_, s_prev_);
+}
+
+void SwitchingPolicy::set_references(const Vec& ref_h, const Vec& ref_r) {
+  source_.set_references(ref_h, ref_r);
+  human_table_.set_references(ref_h, ref_r);
+  robot_table_.set_references(ref_h, ref_r);
+  set_gains(table_of(human_leads_), gains_.alpha, scratch_, gains_);
+  blended_out_robot(gains_.alpha);
+  changed_ = true;
 }
 
 Vec SwitchingPolicy::effort(const Vec& z) const {
@@ -225,12 +263,13 @@ Vec SwitchingPolicy::effort(const Vec& z) const {
 
 // ---- factory -------------------------------------------------------------------------------
 
-AlphaSource alpha_source(const ControllerSpec& c, const Game& g, double dt) {
+AlphaSource alpha_source(const ControllerSpec& c, const Game& g, double dt,
+                         const std::vector<Vec>& later_ref_h) {
   if (c.arbitration.enabled) {
     if (!c.alpha_schedule.empty())
       throw InputError(
           "controller.arbitration starts from a number controller.alpha, not a schedule");
-    return AlphaSource::force_law(c.arbitration, c.alpha, g, dt);
+    return AlphaSource::force_law(c.arbitration, c.alpha, g, dt, later_ref_h);
   }
   if (!c.alpha_schedule.empty()) return AlphaSource::schedule(c.alpha_schedule);
   return AlphaSource::constant(c.alpha);
@@ -239,7 +278,9 @@ AlphaSource alpha_source(const ControllerSpec& c, const Game& g, double dt) {
 std::unique_ptr<RobotPolicy> make_robot_policy(const Scenario& sc, const Game& g,
                                                const GainTableOptions& opt) {
   const ControllerSpec& c = sc.controller;
-  AlphaSource src = alpha_source(c, g, sc.sim.dt);
+  std::vector<Vec> later_ref_h;
+  for (const auto& entry : sc.task.ref_h_schedule) later_ref_h.push_back(entry.second);
+  AlphaSource src = alpha_source(c, g, sc.sim.dt, later_ref_h);
   if (src.is_constant()) {
     const double a = src.initial();
     const ControllerType type = !c.switching                   ? c.type

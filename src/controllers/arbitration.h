@@ -23,7 +23,13 @@ class AlphaSource {
   // d alpha/dt = gain * (e . u_h_prev), e the unit vector from ref_r's to ref_h's position part
   // (1 DOF: sign(ref_h - ref_r); zero when they coincide), limited to +-rate_limit, forward
   // Euler with step dt, clamped to [alpha_min, alpha_max], starting from alpha0 clamped.
-  static AlphaSource force_law(const ArbitrationSpec& law, double alpha0, const Game& g, double dt);
+  // `later_ref_h`: the human's targets to come (task.ref_h_schedule), for whether the law can
+  // ever move alpha (it cannot while ref_h and ref_r coincide in position).
+  static AlphaSource force_law(const ArbitrationSpec& law, double alpha0, const Game& g, double dt,
+                               const std::vector<Vec>& later_ref_h = {});
+  // The references moved: the force law's direction e follows from the next update() on, so
+  // step k's update (forward Euler over [t_{k-1}, t_k]) uses the e of step k - 1, like u_h.
+  void set_references(const Vec& ref_h, const Vec& ref_r);
 
   // The alpha of step k's efforts (t_k = k dt), given the human's applied effort of step k - 1
   // (zero at k = 0). k = 0 restarts from the initial value. A non-finite effort leaves alpha
@@ -61,6 +67,7 @@ class ArbitratedPolicy : public RobotPolicy {
   // eig_closed_loop left empty and residual 0.
   const ControllerGains& gains() const override { return gains_; }
   bool gains_changed() const override { return changed_; }
+  void set_references(const Vec& ref_h, const Vec& ref_r) override;
   double alpha() const override { return gains_.alpha; }
   int active() const override { return static_cast<int>(table_.type()); }
   bool fixed() const override { return false; }
@@ -86,6 +93,8 @@ class SwitchingPolicy : public RobotPolicy {
   Vec effort(const Vec& z) const override;
   const ControllerGains& gains() const override { return gains_; }
   bool gains_changed() const override { return changed_; }
+  // Both games' set-points follow, the blended-out controller's too.
+  void set_references(const Vec& ref_h, const Vec& ref_r) override;
   double alpha() const override { return gains_.alpha; }
   int active() const override { return static_cast<int>(active_type()); }
   std::vector<SwitchEvent> switches() const override { return switches_; }
@@ -98,6 +107,7 @@ class SwitchingPolicy : public RobotPolicy {
     return human_leads_ ? spec_.human_leads : spec_.robot_leads;
   }
   const GainTable& table_of(bool human) const { return human ? human_table_ : robot_table_; }
+  void blended_out_robot(double alpha);  // K_prev_, s_prev_ of the outgoing controller
 
   SwitchingSpec spec_;
   AlphaSource source_;
@@ -113,9 +123,10 @@ class SwitchingPolicy : public RobotPolicy {
   bool changed_ = false;
 };
 
-// The alpha source a scenario's controller block describes (dt: sim.dt, for the force law).
-// Throws InputError for an unknown law.
-AlphaSource alpha_source(const ControllerSpec& c, const Game& g, double dt);
+// The alpha source a scenario's controller block describes (dt: sim.dt, for the force law;
+// later_ref_h: the targets of task.ref_h_schedule). Throws InputError for an unknown law.
+AlphaSource alpha_source(const ControllerSpec& c, const Game& g, double dt,
+                         const std::vector<Vec>& later_ref_h = {});
 
 // FixedPolicy when alpha never changes (a number, a constant schedule, a law that cannot move)
 // -- for switching, the controller the threshold picks at t = 0 -- else ArbitratedPolicy or

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace phrisim {
 namespace {
@@ -122,8 +123,8 @@ ControllerGains invalid(ControllerType t, double alpha, const std::string& why) 
 // Rank-revealing pseudo-inverse of the symmetric PSD Q_gt: eigenvalues at or below
 // n eps max|lambda| count as zero. Returns z_ref and the components with weight in the null
 // space (their value is the minimum-norm choice, not determined by the weights).
-void shared_reference(const GameData& d, const Vec& ref_h, const Vec& ref_r, Vec& z_ref,
-                      std::vector<int>& undetermined) {
+void shared_reference(const GameData& d, const Vec& ref_h, const Vec& ref_r, Vec& z_ref, Mat& G_h,
+                      Mat& G_r, std::vector<int>& undetermined) {
   const auto ns = d.Qgt.rows();
   const Eigen::SelfAdjointEigenSolver<Mat> es(0.5 * (d.Qgt + d.Qgt.transpose()));
   const Vec& lam = es.eigenvalues();
@@ -139,6 +140,9 @@ void shared_reference(const GameData& d, const Vec& ref_h, const Vec& ref_r, Vec
   }
   const Vec rhs = d.Qh * ref_h + d.Qr * ref_r;
   z_ref = V * inv_lam.asDiagonal() * (V.transpose() * rhs);
+  const Mat pinv = V * inv_lam.asDiagonal() * V.transpose();
+  G_h = pinv * d.Qh;
+  G_r = pinv * d.Qr;
   undetermined.clear();
   for (Eigen::Index i = 0; i < ns; ++i)
     if (std::sqrt(null_weight(i)) > 1e-8) undetermined.push_back(static_cast<int>(i));
@@ -235,7 +239,7 @@ ControllerGains solve_cgt(const Game& g, double alpha) {
   c.message = care.ok() ? "" : "joint CARE: " + care.message;
   c.residual = care.residual;
   c.iterations = 0;
-  shared_reference(d, g.ref_h, g.ref_r, c.z_ref, c.z_ref_undetermined);
+  shared_reference(d, g.ref_h, g.ref_r, c.z_ref, c.G_h, c.G_r, c.z_ref_undetermined);
   c.s_h = c.z_ref;
   c.s_r = c.z_ref;
   if (care.K.size() > 0) {
@@ -398,6 +402,23 @@ ControllerGains solve_ncgt(const Game& g, double alpha, const NcgtOptions& opt) 
     c.status = SolveStatus::ok;
   }
   return c;
+}
+
+void ControllerGains::set_references(const Vec& ref_h, const Vec& ref_r) {
+  const Eigen::Index ns = K_h.cols();
+  if (ref_h.size() != ns || ref_r.size() != ns)
+    throw std::invalid_argument("set_references: references of " + std::to_string(ns) +
+                                " entries expected");
+  if (type != ControllerType::cgt) {
+    s_h = ref_h;
+    s_r = ref_r;
+    return;
+  }
+  if (G_h.rows() != ns || G_r.rows() != ns)
+    throw std::invalid_argument("set_references: CGT gains without G_h, G_r");
+  z_ref = G_h * ref_h + G_r * ref_r;
+  s_h = z_ref;
+  s_r = z_ref;
 }
 
 ControllerGains solve_controller(const Game& g, ControllerType type, double alpha) {

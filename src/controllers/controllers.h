@@ -15,6 +15,8 @@ struct ControllerGains {
   Mat K_h, K_r;  // n x 2n each: full blocks
   Vec s_h, s_r;  // set-points: z_ref for CGT (both), ref_h / ref_r for LQR and NCGT
   Vec z_ref;     // CGT only: the shared reference (empty otherwise)
+  Mat G_h, G_r;  // CGT only: z_ref = G_h ref_h + G_r ref_r, G_i = pinv(Q_gt) Q_i (independent
+                 // of the references, so the set-points can follow them without a solve)
   std::vector<int> z_ref_undetermined;  // CGT: components of z_ref in the null space of Q_gt
   Mat P_h, P_r;                         // Riccati solutions (CGT: the joint P in P_h, P_r empty)
   Mat A_cl;                             // A - B_h K_h - B_r K_r
@@ -28,6 +30,12 @@ struct ControllerGains {
   // Efforts at state z.
   Vec u_h(const Vec& z) const { return -K_h * (z - s_h); }
   Vec u_r(const Vec& z) const { return -K_r * (z - s_r); }
+
+  // The references moved (the gains do not depend on them): CGT z_ref = s_h = s_r =
+  // G_h ref_h + G_r ref_r; LQR and NCGT s_h = ref_h, s_r = ref_r. Throws std::invalid_argument
+  // for CGT gains without G_h, G_r (interpolated gains: the gain table moves those) or for
+  // references of the wrong size.
+  void set_references(const Vec& ref_h, const Vec& ref_r);
 };
 
 struct NcgtOptions {

@@ -36,13 +36,16 @@ std::vector<double> make_nodes(double lo, double hi, const GainTableOptions& opt
   return x;
 }
 
-// Packs [K_r(:); s_r; K_h(:); s_h] (column-major K) into `col`.
+// Packs [K_r(:); s_r; K_h(:); s_h] (column-major K) into `col`, then for CGT [G_h(:); G_r(:)].
 void pack(const ControllerGains& g, double* col) {
   long i = 0;
   for (const double v : g.K_r.reshaped()) col[i++] = v;
   for (const double v : g.s_r) col[i++] = v;
   for (const double v : g.K_h.reshaped()) col[i++] = v;
   for (const double v : g.s_h) col[i++] = v;
+  if (g.type != ControllerType::cgt) return;
+  for (const double v : g.G_h.reshaped()) col[i++] = v;
+  for (const double v : g.G_r.reshaped()) col[i++] = v;
 }
 
 double rel_diff(const Mat& a, const Mat& b) {
@@ -78,7 +81,9 @@ GainTable::GainTable(const Game& g, ControllerType type, double lo, double hi,
   logit_lo_ = std::log(lo / (1 - lo));
   logit_hi_ = std::log(hi / (1 - hi));
   if (nodes_.size() > 100000) throw InputError("gain table: more than 1e5 nodes");
-  const long ns = 2L * n_, rows = 2 * (n_ * ns + ns);
+  const long ns = 2L * n_;
+  step_rows_ = 2 * (n_ * ns + ns);
+  const long rows = step_rows_ + (type == ControllerType::cgt ? 2 * ns * ns : 0);
   data_.resize(rows, static_cast<long>(nodes_.size()));
 
   std::vector<double> all = nodes_;
@@ -130,6 +135,25 @@ const ControllerGains* GainTable::exact_gains(double alpha) const {
   const auto it = std::lower_bound(exact_alpha_.begin(), exact_alpha_.end(), alpha);
   if (it == exact_alpha_.end() || *it != alpha) return nullptr;
   return &exact_[static_cast<size_t>(it - exact_alpha_.begin())];
+}
+
+void GainTable::set_references(const Vec& ref_h, const Vec& ref_r) {
+  const long ns = 2L * n_, k = n_ * ns;
+  if (ref_h.size() != ns || ref_r.size() != ns)
+    throw InputError("gain table: references of " + std::to_string(ns) + " entries expected");
+  for (ControllerGains& e : exact_) e.set_references(ref_h, ref_r);
+  for (long j = 0; j < data_.cols(); ++j) {
+    auto col = data_.col(j);
+    Vec s_h = ref_h, s_r = ref_r;
+    if (type_ == ControllerType::cgt) {
+      const Eigen::Map<const Mat> G_h(col.data() + step_rows_, ns, ns);
+      const Eigen::Map<const Mat> G_r(col.data() + step_rows_ + ns * ns, ns, ns);
+      s_h = G_h * ref_h + G_r * ref_r;
+      s_r = s_h;
+    }
+    col.segment(k, ns) = s_r;
+    col.segment(2 * k + ns, ns) = s_h;
+  }
 }
 
 int GainTable::weights(double x, double* w) const {
@@ -208,7 +232,7 @@ bool GainTable::eval(double alpha, InterpolatedGains& out) const {
   }
   // Packed layout matches pack(): K_r, s_r, K_h, s_h; the four are separate arrays in `out`,
   // so combine into a small stack buffer and copy out.
-  const long rows = data_.rows();
+  const long rows = step_rows_;
   double buf[2 * (6 * 12 + 12)];
   std::vector<double> heap;
   double* p = buf;

@@ -61,6 +61,11 @@ class GainTable {
   void eval_robot(double alpha, Mat& K_r, Vec& s_r) const;
   // The full direct solve at an exact alpha (a node or one of `exact`), or nullptr.
   const ControllerGains* exact_gains(double alpha) const;
+  // The references moved (task.ref_h_schedule): the set-points follow at every node, with no
+  // solve (CGT: z_ref = G_h ref_h + G_r ref_r from the G_i stored per node, so eval() then
+  // interpolates the z_ref of the new references; LQR, NCGT: s_i = ref_i). One pass over the
+  // nodes; the gains are untouched.
+  void set_references(const Vec& ref_h, const Vec& ref_r);
 
   ControllerType type() const { return type_; }
   double lo() const { return lo_; }
@@ -82,9 +87,12 @@ class GainTable {
   double lo_, hi_;
   double logit_lo_ = 0, logit_hi_ = 0;
   int n_;
-  std::vector<double> nodes_;           // interpolation nodes, increasing
-  std::vector<double> bary_;            // barycentric weights (barycentric interpolation)
-  Mat data_;                            // packed [K_r(:); s_r; K_h(:); s_h] per node (column)
+  std::vector<double> nodes_;  // interpolation nodes, increasing
+  std::vector<double> bary_;   // barycentric weights (barycentric interpolation)
+  // Packed [K_r(:); s_r; K_h(:); s_h] per node (column), the rows eval() interpolates; for CGT
+  // followed by [G_h(:); G_r(:)] (resampled with the rest, read only by set_references).
+  Mat data_;
+  long step_rows_ = 0;
   std::vector<ControllerGains> exact_;  // direct solves at the nodes and the `exact` alphas
   std::vector<double> exact_alpha_;     // sorted, parallel to exact_
 };

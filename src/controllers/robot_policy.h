@@ -25,10 +25,16 @@ class RobotPolicy {
   virtual const ControllerGains& gains() const = 0;
   // True when gains() changed in the last update() (the human is then told).
   virtual bool gains_changed() const = 0;
+  // The references moved (task.ref_h_schedule; called after update() at the step it takes
+  // effect): the set-points in gains() and effort() follow at once, without a Riccati solve
+  // (the gains do not depend on the references); a force law pushes along the new direction
+  // from the next update() on.
+  virtual void set_references(const Vec& ref_h, const Vec& ref_r) = 0;
   virtual double alpha() const = 0;
   virtual int active() const = 0;  // 0 cgt, 1 lqr, 2 ncgt
   virtual std::vector<SwitchEvent> switches() const { return {}; }
-  // True when the gains never change: the closed loop may then be solved in closed form.
+  // True when the gains never change (the set-points may follow set_references): the closed
+  // loop is then piecewise affine LTI and may be solved in closed form.
   virtual bool fixed() const = 0;
 };
 
@@ -40,6 +46,9 @@ class FixedPolicy : public RobotPolicy {
   Vec effort(const Vec& z) const override { return g_.u_r(z); }
   const ControllerGains& gains() const override { return g_; }
   bool gains_changed() const override { return false; }
+  void set_references(const Vec& ref_h, const Vec& ref_r) override {
+    g_.set_references(ref_h, ref_r);
+  }
   double alpha() const override { return g_.alpha; }
   int active() const override { return static_cast<int>(g_.type); }
   bool fixed() const override { return true; }

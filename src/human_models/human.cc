@@ -71,6 +71,7 @@ struct Human::Impl {
   Vec s;
   ControllerType law_type = ControllerType::cgt;
   double law_alpha = 0;
+  ControllerGains own;  // the human's last own solve (its law when it does not play the robot's)
 
   int delay = 0;  // steps
   Mat history;    // 2n x (delay + 1) ring of true states
@@ -111,14 +112,42 @@ struct Human::Impl {
     const ControllerType t = belief_type();
     const double a = belief_alpha();
     if (!force && t == law_type && a == law_alpha) return;
-    const ControllerGains own = solve_controller(game, t, a);
-    if (!own.ok())
+    ControllerGains solved = solve_controller(game, t, a);
+    if (!solved.ok())
       throw RunError(std::string("the human's own ") + to_string(t) + " game (alpha " +
-                     fmt_double(a) + ") cannot be solved: " + own.message);
+                     fmt_double(a) + ") cannot be solved: " + solved.message);
+    own = std::move(solved);
     K = own.K_h;
     s = own.s_h;
     law_type = t;
     law_alpha = a;
+  }
+
+  void set_references(const Vec& ref_h, const ControllerGains& r) {
+    robot = r;
+    if (plays_robot_game()) {
+      game.ref_h = ref_h;
+      update_law(false);
+      return;
+    }
+    // The own law moves its set-point without a solve when it is the last own solve; a law
+    // taken over from the robot's game (the same game then) is solved for the new target.
+    const bool from_own = own.ok() && own.type == law_type && own.alpha == law_alpha &&
+                          belief_type() == law_type && belief_alpha() == law_alpha;
+    if (!from_own) {
+      const Vec old = game.ref_h;
+      game.ref_h = ref_h;
+      try {
+        update_law(true);
+      } catch (...) {
+        game.ref_h = old;
+        throw;
+      }
+      return;
+    }
+    game.ref_h = ref_h;
+    own.set_references(ref_h, game.ref_r);
+    s = own.s_h;
   }
 };
 
@@ -212,6 +241,13 @@ Vec Human::nominal(const Vec& z_true) const { return impl_->robot.u_h(z_true); }
 void Human::set_robot_gains(const ControllerGains& robot) {
   impl_->robot = robot;
   impl_->update_law(false);  // on failure the previous law stays (assigned only on success)
+}
+
+void Human::set_references(const Vec& ref_h, const ControllerGains& robot) {
+  if (ref_h.size() != impl_->game.ref_r.size() || !ref_h.allFinite())
+    throw InputError("human: the target must be a finite vector of " +
+                     std::to_string(impl_->game.ref_r.size()) + " entries");
+  impl_->set_references(ref_h, robot);
 }
 
 bool Human::is_ideal() const {

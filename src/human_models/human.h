@@ -39,6 +39,14 @@ class Human {
   // again (fitted weights, or a belief fixing only type or alpha) and it cannot be, throws
   // RunError and keeps the previous law.
   void set_robot_gains(const ControllerGains& robot);
+  // The human's target moved to ref_h (task.ref_h_schedule, complete information: the robot
+  // knows it too) and `robot` is the robot's gains with their set-points moved accordingly.
+  // From the next effort() on, the law aims at the new target: the human knows its own target
+  // at once; only the state it perceives is delayed, and lag, rate limiter and noise carry on
+  // from their state. The nominal follows `robot`. The gains do not change (no solve, except
+  // for the rare law a belief inherited from the robot's game, which is solved again; throws
+  // RunError if that fails, keeping the previous law).
+  void set_references(const Vec& ref_h, const ControllerGains& robot);
   // True when the human is exactly the ideal player (no noise, delay, lag, limits, belief
   // mismatch or fitted gains): the closed loop is then LTI and may be solved in closed form.
   bool is_ideal() const;

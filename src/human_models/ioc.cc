@@ -552,6 +552,10 @@ IocFit fit_ioc_from_csv(const std::filesystem::path& csv, const Scenario& sc) {
                      "lqr or ncgt (got switching)");
   if (!sc.controller.alpha_schedule.empty() || sc.controller.arbitration.enabled)
     throw InputError(where + ": error: ioc needs a constant controller.alpha");
+  if (!sc.task.ref_h_schedule.empty())
+    throw InputError(where +
+                     ": error: ioc fits one set-point: task.ref_h_schedule must be empty (got " +
+                     std::to_string(sc.task.ref_h_schedule.size()) + " entries)");
   const IocData data = read_ioc_csv(csv);
   const Game game = make_game(sc.plant, sc.weights, sc.task.ref_h, sc.task.ref_r);
   return fit_ioc(data, game, sc.controller.type, sc.controller.alpha);

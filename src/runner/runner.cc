@@ -197,6 +197,7 @@ PointOutcome run_point(const ScenarioPoint& point, const fs::path& dir, const Ru
     TrajectoryColumns cols;
     cols.dof = sc.dof();
     cols.alpha_active = uses_arbitration(sc);
+    cols.ref_h = !sc.task.ref_h_schedule.empty();
     cols.engine_extras = sim.engine->extra_columns();
     TrajectoryWriter traj(dir / "trajectory.csv", cols);
     std::unique_ptr<VideoRecorder> video;

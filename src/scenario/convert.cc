@@ -277,16 +277,17 @@ class Converter {
   Vec vector(const YNode* map, const std::string& key, const std::string& sec, int size,
              const std::string& size_why, const Vec& def) const {
     const YNode* n = get(map, key);
-    if (!n) return def;
-    const std::string path = sec + "." + key;
-    if (!n->is_seq())
-      fail(n->loc, path + ": expected a list of " + std::to_string(size) + " numbers (" + size_why +
-                       "), got " + describe(*n));
-    if (static_cast<int>(n->items.size()) != size)
-      fail(n->loc, path + " has " + std::to_string(n->items.size()) + " entries (expected " +
-                       std::to_string(size) + ": " + size_why + ")");
+    return n ? vector(*n, sec + "." + key, size, size_why) : def;
+  }
+  Vec vector(const YNode& n, const std::string& path, int size, const std::string& size_why) const {
+    if (!n.is_seq())
+      fail(n.loc, path + ": expected a list of " + std::to_string(size) + " numbers (" + size_why +
+                      "), got " + describe(n));
+    if (static_cast<int>(n.items.size()) != size)
+      fail(n.loc, path + " has " + std::to_string(n.items.size()) + " entries (expected " +
+                      std::to_string(size) + ": " + size_why + ")");
     Vec v(size);
-    for (int i = 0; i < size; ++i) v(i) = number(n->items[i], path + "[" + std::to_string(i) + "]");
+    for (int i = 0; i < size; ++i) v(i) = number(n.items[i], path + "[" + std::to_string(i) + "]");
     return v;
   }
 
@@ -442,6 +443,30 @@ Scenario convert_scenario(const YNode& root, const std::string& source_file,
   s.task.z0 = c.vector(task, "z0", "task", 2 * n, n2, Vec::Zero(2 * n));
   s.task.ref_h = c.vector(task, "ref_h", "task", 2 * n, n2, ref2(n, 1.0));
   s.task.ref_r = c.vector(task, "ref_r", "task", 2 * n, n2, ref2(n, 0.5));
+  // task.ref_h_schedule: the pairs here; their times against the step grid after `sim`.
+  std::vector<const YNode*> ref_h_schedule_times;
+  if (const YNode* sch = Converter::get(task, "ref_h_schedule")) {
+    if (!sch->is_seq())
+      c.fail(sch->loc,
+             "task.ref_h_schedule: expected a list of [t, ref_h] pairs ([] for none), got " +
+                 describe(*sch));
+    double prev_t = 0;
+    for (size_t i = 0; i < sch->items.size(); ++i) {
+      const YNode& pair = sch->items[i];
+      const std::string p = "task.ref_h_schedule[" + std::to_string(i) + "]";
+      if (!pair.is_seq() || pair.items.size() != 2)
+        c.fail(pair.loc, p + ": expected a pair [t, ref_h], got " +
+                             (pair.is_seq() ? "a list of " + std::to_string(pair.items.size())
+                                            : describe(pair)));
+      const double t = c.number(pair.items[0], p + " time", Range::positive);
+      if (i > 0 && !(t > prev_t))
+        c.fail(pair.items[0].loc, p + ": schedule times must increase strictly (got " +
+                                      fmt_double(t) + " after " + fmt_double(prev_t) + ")");
+      s.task.ref_h_schedule.emplace_back(t, c.vector(pair.items[1], p + " ref_h", 2 * n, n2));
+      ref_h_schedule_times.push_back(&pair.items[0]);
+      prev_t = t;
+    }
+  }
 
   // weights
   const YNode* w = c.section(top, schema, "weights", "weights");
@@ -675,6 +700,35 @@ Scenario convert_scenario(const YNode& root, const std::string& source_file,
     }
   } else {
     s.metrics.windows = {s.sim.duration};
+  }
+
+  // task.ref_h_schedule against the step grid: each entry takes effect at its own step, after
+  // t = 0 (that target is task.ref_h) and before the last sample (whose efforts are never
+  // applied: a change there would alter nothing but that row).
+  {
+    const long steps = std::lround(s.sim.duration / s.sim.dt);
+    long prev_k = 0;
+    for (size_t i = 0; i < ref_h_schedule_times.size(); ++i) {
+      const YNode& tn = *ref_h_schedule_times[i];
+      const std::string p = "task.ref_h_schedule[" + std::to_string(i) + "]";
+      const double t = s.task.ref_h_schedule[i].first;
+      const long k = ref_h_schedule_step(t, s.sim.dt);
+      if (k < 1)
+        c.fail(tn.loc, p + " time " + fmt_double(t) +
+                           " takes effect at t = 0 (the first step at or after it; expected at "
+                           "least sim.dt = " +
+                           fmt_double(s.sim.dt) + ", a target from t = 0 is task.ref_h)");
+      if (k >= steps)
+        c.fail(tn.loc, p + " time must be at most sim.duration - sim.dt = " +
+                           fmt_double(s.sim.duration - s.sim.dt) + " (got " + shorten(tn.text) +
+                           "; the first step at or after it is the last sample)");
+      if (i > 0 && k == prev_k)
+        c.fail(tn.loc, p + " takes effect at the same step as entry " + std::to_string(i - 1) +
+                           " (t = " + fmt_double(static_cast<double>(k) * s.sim.dt) +
+                           "; expected entries at least sim.dt = " + fmt_double(s.sim.dt) +
+                           " apart, the first step at or after t)");
+      prev_k = k;
+    }
   }
 
   // video

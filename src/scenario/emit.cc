@@ -75,6 +75,13 @@ std::string scenario_to_yaml(const Scenario& s) {
   line("  z0: " + vec(s.task.z0));
   line("  ref_h: " + vec(s.task.ref_h));
   line("  ref_r: " + vec(s.task.ref_r));
+  if (!s.task.ref_h_schedule.empty()) {  // written only when given (like controller.arbitration)
+    std::string sched = "[";
+    for (size_t i = 0; i < s.task.ref_h_schedule.size(); ++i)
+      sched += (i ? ", [" : "[") + num(s.task.ref_h_schedule[i].first) + ", " +
+               vec(s.task.ref_h_schedule[i].second) + "]";
+    line("  ref_h_schedule: " + sched + "]");
+  }
   const Weights& w = s.weights;
   line("weights:");
   line("  Qhh: " + mat(w.Qhh));
@@ -162,6 +169,13 @@ std::string scenario_difference(const Scenario& a, const Scenario& b) {
       dm(a.task.z0, b.task.z0, "task.z0"),
       dm(a.task.ref_h, b.task.ref_h, "task.ref_h"),
       dm(a.task.ref_r, b.task.ref_r, "task.ref_r"),
+      d(a.task.ref_h_schedule.size() == b.task.ref_h_schedule.size() &&
+            std::equal(a.task.ref_h_schedule.begin(), a.task.ref_h_schedule.end(),
+                       b.task.ref_h_schedule.begin(),
+                       [](const auto& p, const auto& q) {
+                         return same_double(p.first, q.first) && same_mat(p.second, q.second);
+                       }),
+        "task.ref_h_schedule"),
       dm(a.weights.Qhh, b.weights.Qhh, "weights.Qhh"),
       dm(a.weights.Qhr, b.weights.Qhr, "weights.Qhr"),
       dm(a.weights.Qrh, b.weights.Qrh, "weights.Qrh"),

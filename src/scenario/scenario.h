@@ -1,10 +1,13 @@
 // The typed scenario: what a YAML file (after extends, --set and the sweep point) says, with
 // every default filled in. Loading and validation live in loader.h.
 #pragma once
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "controllers/game.h"
@@ -17,7 +20,19 @@ struct TaskSpec {
   // 2n each; defaults (the paper's): z0 = 0, ref_h = [1 (n times), 0 (n times)],
   // ref_r = [0.5 (n times), 0 (n times)].
   Vec z0, ref_h, ref_r;
+  // task.ref_h_schedule [[t, ref_h], ...]: the human's target is ref_h from t on (piecewise
+  // constant; task.ref_h before the first entry). Times strictly increasing, each in
+  // (0, duration - dt] and on its own step (see ref_h_schedule_step). Empty = no schedule.
+  std::vector<std::pair<double, Vec>> ref_h_schedule;
 };
+
+// The step at which a ref_h_schedule entry of time t takes effect: the first sample at or
+// after t on the step grid, k = ceil(t / dt), with t a rounding error (1e-9 relative) past a
+// grid point counting as on it (3.0 / 0.001 = 2999.9999999999995 is step 3000).
+inline long ref_h_schedule_step(double t, double dt) {
+  const double steps = t / dt;
+  return static_cast<long>(std::ceil(steps - 1e-9 * std::max(1.0, steps)));
+}
 
 // controller.alpha may be a number, a schedule [[t, alpha], ...] or driven by a law.
 struct ArbitrationSpec {

@@ -26,7 +26,7 @@ KeySpec make_schema() {
       "",
       {leaf("name"), leaf("description"), leaf("extends"),
        section("plant", {leaf("dof"), leaf("M"), leaf("D"), leaf("K")}),
-       section("task", {leaf("z0"), leaf("ref_h"), leaf("ref_r")}),
+       section("task", {leaf("z0"), leaf("ref_h"), leaf("ref_r"), leaf("ref_h_schedule")}),
        section("weights", {leaf("Qhh"), leaf("Qhr"), leaf("Qrh"), leaf("Qrr"), leaf("Rh"),
                            leaf("Rr"), leaf("Rhr"), leaf("Rrh")}),
        section("controller",

@@ -1,6 +1,7 @@
 #include "sim/loop.h"
 
 #include <cmath>
+#include <cstring>
 
 #include "common/error.h"
 #include "sim/linear_engine.h"
@@ -14,6 +15,31 @@ long whole_steps(double duration, double dt, const char* what) {
     throw InputError(std::string(what) + " is not a whole number of steps (" +
                      std::to_string(duration) + " / " + std::to_string(dt) + ")");
   return static_cast<long>(rounded);
+}
+
+std::vector<RefChange> ref_h_changes(const Scenario& sc) {
+  const long steps = whole_steps(sc.sim.duration, sc.sim.dt, "sim.duration");
+  std::vector<RefChange> changes;
+  Vec in_force = sc.task.ref_h;
+  long prev = 0;
+  for (size_t i = 0; i < sc.task.ref_h_schedule.size(); ++i) {
+    const auto& [t, r] = sc.task.ref_h_schedule[i];
+    const std::string what = "task.ref_h_schedule[" + std::to_string(i) + "]";
+    if (r.size() != sc.task.ref_h.size() || !r.allFinite())
+      throw InputError(what + ": ref_h must be a finite vector of " +
+                       std::to_string(sc.task.ref_h.size()) + " entries");
+    const long k = std::isfinite(t) ? ref_h_schedule_step(t, sc.sim.dt) : -1;
+    if (!(k > prev && k < steps))
+      throw InputError(what + ": time " + std::to_string(t) +
+                       " must fall on a step after the previous entry's and before the last");
+    prev = k;
+    if (r.size() == in_force.size() &&
+        std::memcmp(r.data(), in_force.data(), sizeof(double) * r.size()) == 0)
+      continue;
+    changes.push_back({k, r});
+    in_force = r;
+  }
+  return changes;
 }
 
 namespace {
@@ -59,15 +85,26 @@ LoopResult run_stepped(const Scenario& sc, const Game& game, RobotPolicy& robot,
   const std::vector<long> frames = frame_steps(out.frame_times, dt);
   size_t next_frame = 0;
 
+  const std::vector<RefChange> changes = ref_h_changes(sc);
+  size_t next_change = 0;
+
   LoopResult result;
   PositionRecord positions(n);  // bounded memory: spilled to a temporary file on long runs
   Sample s;
+  s.ref_h = game.ref_h;
   Vec u_h_prev = Vec::Zero(n);
   for (long k = 0; k <= steps; ++k) {
     s.t = static_cast<double>(k) * dt;
     s.z = engine.z();
     robot.update(k, s.t, s.z, u_h_prev);
-    if (robot.gains_changed()) human.set_robot_gains(robot.gains());
+    if (next_change < changes.size() && changes[next_change].step == k) {
+      s.ref_h = changes[next_change++].ref_h;
+      robot.set_references(s.ref_h, game.ref_r);
+      human.set_references(s.ref_h, robot.gains());
+      costs.set_ref_h(s.ref_h);
+    } else if (robot.gains_changed()) {
+      human.set_robot_gains(robot.gains());
+    }
     s.alpha = robot.alpha();
     s.active = robot.active();
     s.u_h = human.effort(s.z);
@@ -112,37 +149,87 @@ LoopResult run_stepped(const Scenario& sc, const Game& game, RobotPolicy& robot,
 }
 
 LoopResult run_closed_form(const Scenario& sc, const Game& game, const ControllerGains& robot,
-                           const Human& human, const LoopOutputs& out) {
+                           Human& human, const LoopOutputs& out) {
   const int n = game.dof(), nz = 2 * n;
   const double out_dt = sc.output_dt();
   const long samples = whole_steps(sc.sim.duration, out_dt, "sim.duration");
-  const Mat& K_h = human.law_gain();
-  const Vec& s_h = human.law_setpoint();
-  // v = [z; 1], v' = Fv v with z' = A_cl z + B_h K_h s_h + B_r K_r s_r.
-  Mat Fv = Mat::Zero(nz + 1, nz + 1);
-  Fv.topLeftCorner(nz, nz) = game.A - game.Bh * K_h - game.Br * robot.K_r;
-  Fv.topRightCorner(nz, 1) = game.Bh * K_h * s_h + game.Br * robot.K_r * robot.s_r;
-  const Mat E = expm(Fv, out_dt);
-  Vec v0(nz + 1);
-  v0 << sc.task.z0, 1.0;
+  const long stride = whole_steps(out_dt, sc.sim.dt, "sim.output_dt");
+  // One segment per target in force: from step `step` on, v = [z; 1] follows v' = Fv v with
+  // z' = A_cl z + B_h K_h s_h + B_r K_r s_r.
+  struct Segment {
+    long step = 0;
+    double t0 = 0;
+    Vec ref_h;
+    ControllerGains robot;
+    Mat K_h;  // the human's law
+    Vec s_h;
+    Mat Fv;
+    Vec v0;  // the state at t0, once reached
+  };
+  std::vector<Segment> segs;
+  auto add_segment = [&](long step, const Vec& ref_h, const ControllerGains& gains) {
+    Segment sg;
+    sg.step = step;
+    sg.t0 = static_cast<double>(step) * sc.sim.dt;
+    sg.ref_h = ref_h;
+    sg.robot = gains;
+    sg.K_h = human.law_gain();
+    sg.s_h = human.law_setpoint();
+    sg.Fv = Mat::Zero(nz + 1, nz + 1);
+    sg.Fv.topLeftCorner(nz, nz) = game.A - game.Bh * sg.K_h - game.Br * gains.K_r;
+    sg.Fv.topRightCorner(nz, 1) = game.Bh * sg.K_h * sg.s_h + game.Br * gains.K_r * gains.s_r;
+    segs.push_back(std::move(sg));
+  };
+  add_segment(0, game.ref_h, robot);
+  for (const RefChange& c : ref_h_changes(sc)) {
+    ControllerGains gains = robot;
+    gains.set_references(c.ref_h, game.ref_r);
+    human.set_references(c.ref_h, gains);
+    add_segment(c.step, c.ref_h, gains);
+  }
+  segs[0].v0 = Vec(nz + 1);
+  segs[0].v0 << sc.task.z0, 1.0;
 
   LoopResult result;
   PositionRecord positions(n);
   Sample s;
   s.alpha = robot.alpha;
   s.active = static_cast<int>(robot.type);
-  auto fill = [&](double t, const Vec& v) {
+  auto fill = [&](double t, const Vec& v, const Segment& sg) {
     s.t = t;
     s.z = v.head(nz);
-    s.u_h = -K_h * (s.z - s_h);
-    s.u_h_nominal = human.nominal(s.z);
-    s.u_r = robot.u_r(s.z);
+    s.u_h = -sg.K_h * (s.z - sg.s_h);
+    s.u_h_nominal = sg.robot.u_h(s.z);  // the ideal human's nominal: the robot game's u_h
+    s.u_r = sg.robot.u_r(s.z);
     s.f_meas = s.u_h;
+    s.ref_h = sg.ref_h;
   };
-  Vec v = v0;
+  size_t cur = 0;
+  Mat E = expm(segs[0].Fv, out_dt);
+  auto enter = [&](size_t i, const Vec& v_at) {
+    cur = i;
+    segs[i].v0 = v_at;
+    E = expm(segs[i].Fv, out_dt);
+  };
+  Vec v = segs[0].v0;
   for (long j = 0; j <= samples; ++j) {
-    if (j > 0) v = E * v;  // exact: v(t_j) = exp(Fv t_j) v0, one factor per sample
-    fill(static_cast<double>(j) * out_dt, v);
+    if (j > 0) {
+      // exact: one factor per sample within a segment; a change between two samples is
+      // reached exactly at its step time and continued from there.
+      const long k = j * stride;
+      const double t = static_cast<double>(j) * out_dt;
+      double t_from = static_cast<double>(j - 1) * out_dt;
+      bool whole = true;
+      while (cur + 1 < segs.size() && segs[cur + 1].step < k) {
+        v = expm(segs[cur].Fv, segs[cur + 1].t0 - t_from) * v;
+        t_from = segs[cur + 1].t0;
+        whole = false;
+        enter(cur + 1, v);
+      }
+      v = whole ? Vec(E * v) : Vec(expm(segs[cur].Fv, t - t_from) * v);
+      if (cur + 1 < segs.size() && segs[cur + 1].step == k) enter(cur + 1, v);
+    }
+    fill(static_cast<double>(j) * out_dt, v, segs[cur]);
     if (!s.z.allFinite() || s.z.cwiseAbs().maxCoeff() > kDivergenceBound) {
       result.ok = false;
       result.reason = "diverged: |z| exceeded 1e6 at t = " + std::to_string(s.t);
@@ -153,15 +240,26 @@ LoopResult run_closed_form(const Scenario& sc, const Game& game, const Controlle
     result.t_end = s.t;
     if (j < samples && stop_requested(out, s.t, result)) break;
   }
+  const Vec z_last = s.z;
+  // Segments a stopped run did not reach still count in the costs (as without a schedule).
+  for (size_t i = 1; i < segs.size(); ++i)
+    if (segs[i].v0.size() == 0)
+      segs[i].v0 = expm(segs[i - 1].Fv, segs[i].t0 - segs[i - 1].t0) * segs[i - 1].v0;
   for (double t : out.frame_times) {
     if (!out.on_frame || t > result.t_end) break;
-    fill(t, expm(Fv, t) * v0);
+    size_t i = 0;
+    while (i + 1 < segs.size() && segs[i + 1].t0 <= t) ++i;
+    fill(t, expm(segs[i].Fv, t - segs[i].t0) * segs[i].v0, segs[i]);
     out.on_frame(s);
   }
-  result.metrics.windows = closed_form_costs(game, robot, K_h, s_h, sc.task.z0, sc.metrics.windows);
+  std::vector<AffineSegment> cost_segs;
+  for (const Segment& sg : segs)
+    cost_segs.push_back(
+        {sg.t0, sg.v0.head(nz), sg.ref_h, sg.K_h, sg.robot.K_r, sg.s_h, sg.robot.s_r});
+  result.metrics.windows = closed_form_costs(game, cost_segs, sc.metrics.windows);
   result.metrics.E_u = 0.0;  // the ideal human's effort is its nominal effort
-  finish_metrics(result, positions, out_dt, s.z);
-  if (!result.ok) result.metrics.final_state = s.z;
+  finish_metrics(result, positions, out_dt, z_last);
+  if (!result.ok) result.metrics.final_state = z_last;
   return result;
 }
 

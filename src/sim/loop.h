@@ -38,7 +38,20 @@ struct LoopResult {
 // Number of steps of length dt in `duration`; throws InputError when it is not a whole number.
 long whole_steps(double duration, double dt, const char* what);
 
+// A change of the human's target (task.ref_h_schedule) at the step it takes effect.
+struct RefChange {
+  long step;  // ref_h_schedule_step(t, dt): the first sample at or after t
+  Vec ref_h;
+};
+// The schedule's changes in step order. An entry whose ref_h equals (bitwise) the target in
+// force is no change and is left out, so such a run is the run without it, bit for bit.
+// Throws InputError for entries the loader would reject (size, finiteness, steps not in
+// [1, duration / dt - 1] or not strictly increasing).
+std::vector<RefChange> ref_h_changes(const Scenario& sc);
+
 // Steps `engine` from its current state for sc.sim.duration; the robot acts through `robot`.
+// Each step k: robot.update, then (at a RefChange's step) the new target to the robot, the
+// human and the costs, then the efforts.
 LoopResult run_stepped(const Scenario& sc, const Game& game, RobotPolicy& robot, Human& human,
                        Engine& engine, const LoopOutputs& out);
 // The same with constant gains.
@@ -46,8 +59,11 @@ LoopResult run_stepped(const Scenario& sc, const Game& game, const ControllerGai
                        Human& human, Engine& engine, const LoopOutputs& out);
 
 // The linear plant with a noise-free ideal human and fixed gains: the closed loop is affine LTI
-// and is solved exactly (matrix exponential of the augmented system) on the output grid.
+// between changes of ref_h and is solved exactly (matrix exponential of the augmented system)
+// on the output grid, each segment from the exact state at its start (a change between two
+// output samples is evaluated exactly at its step time). The human is told the changes (it
+// ends in the last segment's state).
 LoopResult run_closed_form(const Scenario& sc, const Game& game, const ControllerGains& robot,
-                           const Human& human, const LoopOutputs& out);
+                           Human& human, const LoopOutputs& out);
 
 }  // namespace phrisim

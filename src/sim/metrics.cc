@@ -7,6 +7,10 @@
 
 namespace phrisim {
 
+namespace {
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+}  // namespace
+
 CostForms cost_forms(const Game& g) {
   const int n = g.dof(), nz = 2 * n, m = 4 * n + 1;
   // Selectors: z - r = Pz w - r * w_last, u_h = Ph w, u_r = Pr w.
@@ -41,11 +45,7 @@ Mat held_effort_dynamics(const Game& g) {
 }  // namespace
 
 StepCostIntegrator::StepCostIntegrator(const Game& g, double dt, const std::vector<double>& windows)
-    : dt_(dt), n_(g.dof()), w_(Vec::Zero(4 * g.dof() + 1)) {
-  const CostForms forms = cost_forms(g);
-  const Mat F = held_effort_dynamics(g);
-  W_h_ = quadratic_integral(F, forms.S_h, dt);
-  W_r_ = quadratic_integral(F, forms.S_r, dt);
+    : g_(g), F_(held_effort_dynamics(g)), dt_(dt), n_(g.dof()), w_(Vec::Zero(4 * g.dof() + 1)) {
   for (double T : windows) {
     Window w;
     w.T = T;
@@ -58,11 +58,26 @@ StepCostIntegrator::StepCostIntegrator(const Game& g, double dt, const std::vect
     } else {
       w.full_steps = static_cast<long>(std::floor(steps));
       w.frac = T - static_cast<double>(w.full_steps) * dt;
-      w.W_h_part = quadratic_integral(F, forms.S_h, w.frac);
-      w.W_r_part = quadratic_integral(F, forms.S_r, w.frac);
     }
     windows_.push_back(std::move(w));
   }
+  build_step_forms();
+}
+
+void StepCostIntegrator::build_step_forms() {
+  const CostForms forms = cost_forms(g_);
+  W_h_ = quadratic_integral(F_, forms.S_h, dt_);
+  W_r_ = quadratic_integral(F_, forms.S_r, dt_);
+  for (Window& w : windows_) {
+    if (w.frac == 0) continue;
+    w.W_h_part = quadratic_integral(F_, forms.S_h, w.frac);
+    w.W_r_part = quadratic_integral(F_, forms.S_r, w.frac);
+  }
+}
+
+void StepCostIntegrator::set_ref_h(const Vec& ref_h) {
+  g_.ref_h = ref_h;
+  build_step_forms();
 }
 
 void StepCostIntegrator::add_step(long k, const Vec& z, const Vec& u_h, const Vec& u_r,
@@ -110,28 +125,47 @@ double StepCostIntegrator::E_u_total() const {
 std::vector<WindowMetrics> closed_form_costs(const Game& g, const ControllerGains& robot,
                                              const Mat& K_h, const Vec& s_h, const Vec& z0,
                                              const std::vector<double>& windows) {
-  // With u_h = -K_h (z - s_h) and u_r = -K_r (z - s_r), v = [z; 1] maps to w = [z; u_h; u_r; 1]
-  // by a constant matrix L, and v' = F v.
+  return closed_form_costs(g, {AffineSegment{0.0, z0, g.ref_h, K_h, robot.K_r, s_h, robot.s_r}},
+                           windows);
+}
+
+std::vector<WindowMetrics> closed_form_costs(const Game& g, const std::vector<AffineSegment>& segs,
+                                             const std::vector<double>& windows) {
   const int n = g.dof(), nz = 2 * n, m = 4 * n + 1;
-  Mat L = Mat::Zero(m, nz + 1);
-  L.topLeftCorner(nz, nz).setIdentity();
-  L.block(nz, 0, n, nz) = -K_h;
-  L.block(nz, nz, n, 1) = K_h * s_h;
-  L.block(nz + n, 0, n, nz) = -robot.K_r;
-  L.block(nz + n, nz, n, 1) = robot.K_r * robot.s_r;
-  L(m - 1, nz) = 1.0;
-  const Mat F = held_effort_dynamics(g).topRows(nz) * L;  // z' rows
-  Mat Fv = Mat::Zero(nz + 1, nz + 1);
-  Fv.topRows(nz) = F;
-  const CostForms forms = cost_forms(g);
-  const Mat Sh = L.transpose() * forms.S_h * L, Sr = L.transpose() * forms.S_r * L;
-  Vec v(nz + 1);
-  v << z0, 1.0;
+  const Mat Fw = held_effort_dynamics(g).topRows(nz);
   std::vector<WindowMetrics> out;
+  double last_T = -kInfinity;
   for (double T : windows) {
-    const double jh = v.dot(quadratic_integral(Fv, Sh, T) * v);
-    const double jr = v.dot(quadratic_integral(Fv, Sr, T) * v);
-    out.push_back({T, jh, jr, 0.0});
+    out.push_back({T, 0.0, 0.0, 0.0});
+    last_T = std::max(last_T, T);
+  }
+  Game gs = g;
+  for (size_t i = 0; i < segs.size(); ++i) {
+    const AffineSegment& sg = segs[i];
+    if (!(sg.t0 < last_T)) break;  // starts after every window
+    // With u_h = -K_h (z - s_h) and u_r = -K_r (z - s_r), v = [z; 1] maps to
+    // w = [z; u_h; u_r; 1] by a constant matrix L, and v' = Fv v.
+    Mat L = Mat::Zero(m, nz + 1);
+    L.topLeftCorner(nz, nz).setIdentity();
+    L.block(nz, 0, n, nz) = -sg.K_h;
+    L.block(nz, nz, n, 1) = sg.K_h * sg.s_h;
+    L.block(nz + n, 0, n, nz) = -sg.K_r;
+    L.block(nz + n, nz, n, 1) = sg.K_r * sg.s_r;
+    L(m - 1, nz) = 1.0;
+    Mat Fv = Mat::Zero(nz + 1, nz + 1);
+    Fv.topRows(nz) = Fw * L;
+    gs.ref_h = sg.ref_h;
+    const CostForms forms = cost_forms(gs);
+    const Mat Sh = L.transpose() * forms.S_h * L, Sr = L.transpose() * forms.S_r * L;
+    Vec v(nz + 1);
+    v << sg.z0, 1.0;
+    const double t1 = i + 1 < segs.size() ? segs[i + 1].t0 : kInfinity;
+    for (WindowMetrics& w : out) {
+      if (!(w.T > sg.t0)) continue;  // the window ends before this segment
+      const double len = std::min(w.T, t1) - sg.t0;
+      w.J_h += v.dot(quadratic_integral(Fv, Sh, len) * v);
+      w.J_r += v.dot(quadratic_integral(Fv, Sr, len) * v);
+    }
   }
   return out;
 }

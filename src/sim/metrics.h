@@ -36,6 +36,8 @@ class StepCostIntegrator {
   StepCostIntegrator(const Game& g, double dt, const std::vector<double>& windows);
   // Adds step k (t_k = k dt) with state z_k, applied efforts and the nominal human effort.
   void add_step(long k, const Vec& z, const Vec& u_h, const Vec& u_r, const Vec& u_h_nominal);
+  // The human's target is ref_h for the steps added from now on (eqs. 5-6 with r_h(t)).
+  void set_ref_h(const Vec& ref_h);
   // Completed windows; windows not reached (a run stopped early) keep what was integrated.
   std::vector<WindowMetrics> windows() const;
   // E_u over everything added so far.
@@ -49,6 +51,10 @@ class StepCostIntegrator {
     Mat W_h_part, W_r_part;
     double J_h = 0, J_r = 0, du = 0, umax = 0;
   };
+  void build_step_forms();  // W_h_, W_r_ and the windows' partial steps, for g_'s references
+
+  Game g_;
+  Mat F_;  // held-effort dynamics of w
   double dt_;
   int n_;
   Mat W_h_, W_r_;
@@ -61,6 +67,20 @@ class StepCostIntegrator {
 // each window: one block exponential per window.
 std::vector<WindowMetrics> closed_form_costs(const Game& g, const ControllerGains& robot,
                                              const Mat& K_h, const Vec& s_h, const Vec& z0,
+                                             const std::vector<double>& windows);
+
+// One piece of a piecewise affine closed loop (the references change, the gains do not): from
+// t0, where the state is z0, until the next segment's t0. Efforts u_h = -K_h (z - s_h),
+// u_r = -K_r (z - s_r); the costs' r_h is ref_h (r_r stays the game's).
+struct AffineSegment {
+  double t0 = 0;
+  Vec z0, ref_h;
+  Mat K_h, K_r;
+  Vec s_h, s_r;
+};
+// The same, exact on each window [0, T] for segments in increasing t0 (the first at 0): per
+// segment one block exponential (Van Loan) over its part of the window, summed.
+std::vector<WindowMetrics> closed_form_costs(const Game& g, const std::vector<AffineSegment>& segs,
                                              const std::vector<double>& windows);
 
 // Settling time (2 % band around the final position) and overshoot (% of the travel) from the

@@ -14,6 +14,7 @@ struct Sample {
   Vec f_meas;                  // the human force as measured (linear engine: = u_h)
   double alpha = 0.5;          // the Pareto weight used by this row's efforts
   int active = 0;              // active controller: 0 cgt, 1 lqr, 2 ncgt
+  Vec ref_h;                   // the human's target in force for this row's efforts
   std::vector<double> q;       // joint positions (MuJoCo engine; empty otherwise)
   std::vector<double> extras;  // Engine::extra_values() at t
 };

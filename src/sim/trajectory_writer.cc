@@ -29,6 +29,7 @@ TrajectoryWriter::TrajectoryWriter(const fs::path& path, const TrajectoryColumns
     header_.push_back("alpha");
     header_.push_back("active");
   }
+  if (cols.ref_h) add_group(header_, "refh_", 2 * n);
   for (size_t i = 0; i < cols.engine_extras.size(); ++i) {
     bool dup = false;
     for (const auto& h : header_) dup = dup || h == cols.engine_extras[i];
@@ -77,6 +78,7 @@ void TrajectoryWriter::write(const Sample& s) {
     block_.push_back(s.alpha);
     block_.push_back(static_cast<double>(s.active));
   }
+  if (cols_.ref_h) vec(s.ref_h, 2 * n);
   for (int i : extra_index_)
     block_.push_back(static_cast<size_t>(i) < s.extras.size() ? s.extras[i] : 0.0);
   if (block_.size() >= kRowsPerBlock * width_) hand_over_block();

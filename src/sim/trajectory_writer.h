@@ -21,6 +21,7 @@ struct TrajectoryColumns {
   int dof = 1;
   bool alpha_active = false;               // `alpha`, `active` columns (arbitration/switching)
   std::vector<std::string> engine_extras;  // Engine::extra_columns()
+  bool ref_h = false;                      // `refh_1..refh_2n` (task.ref_h_schedule given)
 };
 
 class TrajectoryWriter {

@@ -596,6 +596,83 @@ TEST(ScenarioResolved, ContainsEveryKeyAndTheSeeds) {
 }
 
 // ---------------------------------------------------------------------------------------
+// task.ref_h_schedule
+
+TEST(ScenarioRefHSchedule, DefaultIsEmptyAndAnEmptyListIsNoSchedule) {
+  EXPECT_TRUE(one("name: a\n").task.ref_h_schedule.empty());
+  EXPECT_TRUE(one("task: {ref_h_schedule: []}\n").task.ref_h_schedule.empty());
+  // Written only when given (like controller.arbitration): files without it resolve as before.
+  EXPECT_EQ(text("name: a\n").points[0].resolved_yaml.find("ref_h_schedule"), std::string::npos);
+}
+
+TEST(ScenarioRefHSchedule, PairsInFlowAndBlockForm) {
+  const Scenario s =
+      one("plant: {dof: 2}\nsim: {duration: 8, dt: 0.001}\ntask:\n  ref_h_schedule:\n"
+          "    - [3, [0.6, 0.1, 0, 0]]\n    - [7.999, [0.7, 0.2, 0, 0.05]]\n");
+  ASSERT_EQ(s.task.ref_h_schedule.size(), 2u);
+  EXPECT_EQ(s.task.ref_h_schedule[0].first, 3.0);
+  EXPECT_EQ(s.task.ref_h_schedule[1].first, 7.999);  // the last step before the end
+  EXPECT_EQ(s.task.ref_h_schedule[1].second(3), 0.05);
+  EXPECT_EQ(s.task.ref_h_schedule[0].second.size(), 4);
+}
+
+TEST(ScenarioRefHSchedule, RoundTripsAndIsPartOfTheComparison) {
+  TempDir dir;
+  const LoadedScenario l = text(
+      "task: {ref_h: [0.3, 0], ref_h_schedule: [[3.0, [0.6, 0]], [5.0000000000000001, "
+      "[0.30000000000000004, -1e-17]]]}\n");
+  expect_round_trip(l.points.at(0), dir);
+  EXPECT_NE(l.points[0].resolved_yaml.find(
+                "ref_h_schedule: [[3, [0.6, 0]], [5, [0.30000000000000004, -1e-17]]]"),
+            std::string::npos)
+      << l.points[0].resolved_yaml;
+  Scenario other = l.points[0].scenario;
+  other.task.ref_h_schedule[1].second(1) = 0;
+  EXPECT_EQ(scenario_difference(l.points[0].scenario, other), "task.ref_h_schedule");
+  other.task.ref_h_schedule.pop_back();
+  EXPECT_EQ(scenario_difference(l.points[0].scenario, other), "task.ref_h_schedule");
+}
+
+TEST(ScenarioRefHSchedule, SetExtendsAndSweepLikeEveryKey) {
+  TempDir dir;
+  const std::string base =
+      dir.file("base.yaml", "task: {ref_h: [0.3, 0], ref_h_schedule: [[3, [0.6, 0]]]}\n");
+  // extends: the child replaces the list whole (or removes it with []).
+  const std::string child = dir.file("child.yaml", "extends: base.yaml\ntask: {z0: [0, 0]}\n");
+  EXPECT_EQ(load_scenario(child).points[0].scenario.task.ref_h_schedule.size(), 1u);
+  const std::string none =
+      dir.file("none.yaml", "extends: base.yaml\ntask: {ref_h_schedule: []}\n");
+  EXPECT_TRUE(load_scenario(none).points[0].scenario.task.ref_h_schedule.empty());
+  // An inherited error points into the base file.
+  const std::string bad_base =
+      dir.file("bad_base.yaml", "task:\n  ref_h_schedule: [[9, [0.6, 0]]]\n");
+  const std::string bad = dir.file("bad.yaml", "extends: bad_base.yaml\nsim: {duration: 5}\n");
+  EXPECT_ERROR(load_scenario(bad), bad_base + ":2:21: error: ",
+               "task.ref_h_schedule[0] time must be at most sim.duration - sim.dt = 4.999");
+  // --set
+  const Scenario s = load_scenario(base, {"task.ref_h_schedule=[[2, [0.9, 0]], [4, [0.1, 0]]]"})
+                         .points[0]
+                         .scenario;
+  ASSERT_EQ(s.task.ref_h_schedule.size(), 2u);
+  EXPECT_EQ(s.task.ref_h_schedule[1].second(0), 0.1);
+  EXPECT_ERROR(load_scenario(base, {"task.ref_h_schedule=[[2, [0.9]]]"}),
+               "--set task.ref_h_schedule: error: ", "ref_h has 1 entries (expected 2");
+  EXPECT_ERROR(load_scenario(base, {"task.ref_h_schedule=[[0, [0.9, 0]]]"}),
+               "--set task.ref_h_schedule: error: ", "time must be > 0");
+  // sweep: a schedule per point, the folder its compact flow form.
+  const LoadedScenario sw = text("sweep:\n  task.ref_h_schedule: [[], [[3, [0.6, 0]]]]\n");
+  ASSERT_EQ(sw.points.size(), 2u);
+  EXPECT_TRUE(sw.points[0].scenario.task.ref_h_schedule.empty());
+  EXPECT_EQ(sw.points[1].scenario.task.ref_h_schedule.at(0).second(0), 0.6);
+  EXPECT_EQ(sw.points[1].folder, "task.ref_h_schedule=[[3,[0.6,0]]]");
+  // The step rule depends on sim.dt: a sweep point can make an entry invalid.
+  EXPECT_ERROR(
+      text("sim: {duration: 10}\ntask: {ref_h_schedule: [[2.5, [0.6, 0]], [3.0, [0.7, 0]]]}\n"
+           "sweep: {sim.dt: [0.1, 1]}\n"),
+      "t.yaml:2:43: error: ", "takes effect at the same step as entry 0 (t = 3;");
+}
+
+// ---------------------------------------------------------------------------------------
 // Robustness: random mutations of the shipped files never crash; they load or throw
 // InputError, and what loads still round-trips.
 

@@ -25,7 +25,7 @@ TEST(TrajectoryWriter, NumbersReadBackToTheSameDouble) {
   std::uniform_real_distribution<double> u(-1e3, 1e3);
   std::vector<Sample> written;
   {
-    TrajectoryWriter w(dir / "trajectory.csv", {1, false, {"q_1"}});
+    TrajectoryWriter w(dir / "trajectory.csv", {1, false, {"q_1"}, false});
     for (int i = 0; i < 200; ++i) {
       Sample s;
       s.t = i * 0.001;
@@ -61,14 +61,14 @@ TEST(TrajectoryWriter, NumbersReadBackToTheSameDouble) {
 
 TEST(TrajectoryWriter, AnUnclosedWriterLeavesNoFile) {
   const fs::path dir = temp_dir("unclosed");
-  { TrajectoryWriter w(dir / "trajectory.csv", {2, true, {}}); }
+  { TrajectoryWriter w(dir / "trajectory.csv", {2, true, {}, false}); }
   EXPECT_TRUE(fs::is_empty(dir));
   fs::remove_all(dir);
 }
 
 TEST(TrajectoryWriter, UnwritableDirectoryNamesThePath) {
   try {
-    TrajectoryWriter w("/nonexistent_dir_phrisim/trajectory.csv", {1, false, {}});
+    TrajectoryWriter w("/nonexistent_dir_phrisim/trajectory.csv", {1, false, {}, false});
     FAIL();
   } catch (const RunError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent_dir_phrisim/trajectory.csv"),
