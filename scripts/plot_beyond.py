@@ -2,12 +2,11 @@
 """Runs and plots the beyond-the-paper scenarios (scenarios/beyond/, docs/beyond-the-paper.md).
 
 mind_change_*: a human that agrees with the robot (0.3 m) and changes its mind at t = 3 s
-(0.6 m). The loader has no key for a moving human target, so each controller runs in two
-phases with `phrisim run`; phase 2 starts from phase 1's final state and alpha (exact for the
-ideal human). handover_schedule: a scheduled alpha ramp, CGT vs the switching controller.
+(0.6 m), one run per controller (task.ref_h_schedule). handover_schedule: a scheduled alpha
+ramp, CGT vs the switching controller.
 
 Usage: scripts/plot_beyond.py [--phrisim build/phrisim] [--out results/beyond]
-Writes OUT/<name>/phase{1,2}/..., OUT/figures/*.png|pdf and prints the table of the report.
+Writes OUT/<name>/..., OUT/figures/*.png|pdf and prints the table of the report.
 """
 import argparse
 import csv
@@ -23,7 +22,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCEN = os.path.join(ROOT, "scenarios", "beyond")
-T_SWITCH, PHASE2, NEW_TARGET = 3.0, 5.0, 0.6
+T_SWITCH, DURATION, NEW_TARGET = 3.0, 8.0, 0.6
 CONTROLLERS = [("cgt", "fixed CGT (alpha 0.2)"), ("ncgt", "fixed NCGT (alpha 0.2)"),
                ("arbitrated", "arbitrated CGT (force law)"),
                ("switching", "switching NCGT/CGT (force law)")]
@@ -48,42 +47,23 @@ def read_csv(path):
     return cols
 
 
-def num(x):
-    return "[" + ",".join(repr(float(v)) for v in x) + "]"
-
-
 def mind_change(phrisim, out):
     results = {}
     for key, label in CONTROLLERS:
-        scen = os.path.join(SCEN, "mind_change_%s.yaml" % key)
-        d1 = os.path.join(out, "mind_change_" + key, "phase1")
-        d2 = os.path.join(out, "mind_change_" + key, "phase2")
-        s1 = run(phrisim, scen, d1)
-        alpha1 = s1.get("alpha_final", s1["controller"]["alpha"])
-        s2 = run(phrisim, scen, d2, [
-            "task.ref_h=[%r,0]" % NEW_TARGET, "task.z0=" + num(s1["final_state"]),
-            "controller.alpha=%r" % alpha1, "sim.duration=%r" % PHASE2,
-            "metrics.windows=[%r]" % PHASE2])
-        a = read_csv(os.path.join(d1, "trajectory.csv"))
-        b = read_csv(os.path.join(d2, "trajectory.csv"))
-        # Row k's efforts act over [t_k, t_k + dt): phase 1's last row (t = 3) is never applied;
-        # phase 2's first row (same state, new target) replaces it.
-        traj = {}
-        for h in ("t", "x_1", "uh_1", "ur_1"):
-            traj[h] = a[h][:-1] + [T_SWITCH + t if h == "t" else v for t, v in zip(b["t"], b[h])]
-        al1 = a.get("alpha", [s1["controller"]["alpha"]] * len(a["t"]))
-        al2 = b.get("alpha", [s2["controller"]["alpha"]] * len(b["t"]))
-        traj["alpha"] = al1[:-1] + al2
-        c1, c2 = s1["costs"]["3"], s2["costs"]["5"]
-        results[key] = dict(label=label, traj=traj, s2=s2,
-                            J_h=c1["J_h"] + c2["J_h"], J_r=c1["J_r"] + c2["J_r"],
-                            final=s2["final_state"][0],
-                            peak_uh=max(abs(v) for v in traj["uh_1"]),
-                            peak_uh2=max(abs(v) for v in b["uh_1"]),
+        d = os.path.join(out, "mind_change_" + key)
+        summ = run(phrisim, os.path.join(SCEN, "mind_change_%s.yaml" % key), d)
+        traj = read_csv(os.path.join(d, "trajectory.csv"))
+        if "alpha" not in traj:
+            traj["alpha"] = [summ["controller"]["alpha"]] * len(traj["t"])
+        after = [i for i, t in enumerate(traj["t"]) if t >= T_SWITCH - 1e-9]
+        c = summ["costs"]["%g" % DURATION]
+        results[key] = dict(label=label, traj=traj, J_h=c["J_h"], J_r=c["J_r"],
+                            final=summ["final_state"][0],
+                            peak_uh2=max(abs(traj["uh_1"][i]) for i in after),
                             peak_ur=max(abs(v) for v in traj["ur_1"]),
-                            final_uh=b["uh_1"][-1],
-                            alpha_final=s2.get("alpha_final", al2[-1]),
-                            switches=s2.get("switches", []))
+                            final_uh=traj["uh_1"][-1],
+                            alpha_final=summ.get("alpha_final", traj["alpha"][-1]),
+                            switches=summ.get("switches", []))
     fig, ax = plt.subplots(4, 1, figsize=(8, 10), sharex=True)
     for key, r in results.items():
         t = r["traj"]["t"]
@@ -91,8 +71,8 @@ def mind_change(phrisim, out):
         ax[1].plot(t, r["traj"]["uh_1"])
         ax[2].plot(t, r["traj"]["ur_1"])
         ax[3].plot(t, r["traj"]["alpha"])
-    ax[0].plot([0, T_SWITCH, T_SWITCH, T_SWITCH + PHASE2], [0.3, 0.3, NEW_TARGET, NEW_TARGET],
-               "k:", label="human target")
+    first = next(iter(results.values()))["traj"]
+    ax[0].plot(first["t"], first["refh_1"], "k:", label="human target")
     ax[0].axhline(0.3, color="grey", ls="--", lw=0.8, label="robot target")
     ax[0].set_ylabel("x (m)")
     ax[0].legend(fontsize=7)
@@ -106,16 +86,15 @@ def mind_change(phrisim, out):
     fig.suptitle("The human changes its mind at t = 3 s (0.3 m -> 0.6 m)")
     fig.tight_layout()
     save(fig, out, "mind_change")
-    print("| controller | final x (m) | to human target (m) | J_h (0-8 s) | J_r (0-8 s) | "
-          "peak u_h (N) | peak u_h after 3 s (N) | u_h at 8 s (N) | peak u_r (N) | "
-          "alpha at 8 s | switches |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| controller | final x (m) | short of 0.6 m | J_h (0-8 s) | J_r (0-8 s) | "
+          "peak u_h after 3 s (N) | u_h at 8 s (N) | peak u_r (N) | alpha at 8 s | switches |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for key, r in results.items():
-        sw = ", ".join("%s->%s at %.3f s" % (s["from"], s["to"], T_SWITCH + s["t"])
+        sw = ", ".join("%s->%s at %.3f s" % (s["from"], s["to"], s["t"])
                        for s in r["switches"]) or "-"
-        print("| %s | %.4f | %.4f | %.4g | %.4g | %.2f | %.2f | %.3g | %.2f | %.3f | %s |" % (
-            r["label"], r["final"], NEW_TARGET - r["final"], r["J_h"], r["J_r"], r["peak_uh"],
-            r["peak_uh2"], r["final_uh"], r["peak_ur"], r["alpha_final"], sw))
+        print("| %s | %.3f | %.3f | %.3f | %.3f | %.2f | %.2f | %.2f | %.3f | %s |" % (
+            r["label"], r["final"], NEW_TARGET - r["final"], r["J_h"], r["J_r"], r["peak_uh2"],
+            abs(r["final_uh"]), r["peak_ur"], r["alpha_final"], sw))
 
 
 def handover(phrisim, out):
