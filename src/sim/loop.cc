@@ -18,6 +18,7 @@ long whole_steps(double duration, double dt, const char* what) {
 }
 
 std::vector<RefChange> ref_h_changes(const Scenario& sc) {
+  if (sc.task.ref_h_schedule.empty()) return {};
   const long steps = whole_steps(sc.sim.duration, sc.sim.dt, "sim.duration");
   std::vector<RefChange> changes;
   Vec in_force = sc.task.ref_h;
@@ -153,7 +154,6 @@ LoopResult run_closed_form(const Scenario& sc, const Game& game, const Controlle
   const int n = game.dof(), nz = 2 * n;
   const double out_dt = sc.output_dt();
   const long samples = whole_steps(sc.sim.duration, out_dt, "sim.duration");
-  const long stride = whole_steps(out_dt, sc.sim.dt, "sim.output_dt");
   // One segment per target in force: from step `step` on, v = [z; 1] follows v' = Fv v with
   // z' = A_cl z + B_h K_h s_h + B_r K_r s_r.
   struct Segment {
@@ -181,7 +181,9 @@ LoopResult run_closed_form(const Scenario& sc, const Game& game, const Controlle
     segs.push_back(std::move(sg));
   };
   add_segment(0, game.ref_h, robot);
-  for (const RefChange& c : ref_h_changes(sc)) {
+  const std::vector<RefChange> changes = ref_h_changes(sc);
+  const long stride = changes.empty() ? 1 : whole_steps(out_dt, sc.sim.dt, "sim.output_dt");
+  for (const RefChange& c : changes) {
     ControllerGains gains = robot;
     gains.set_references(c.ref_h, game.ref_r);
     human.set_references(c.ref_h, gains);
