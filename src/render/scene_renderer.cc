@@ -313,11 +313,13 @@ struct SceneRenderer::Impl {
       add_connector(mjGEOM_LINE, 3, trace[begin], trace[end], rgba);
       end = begin;
     }
-    // Markers for the references on the task axes.
-    add_sphere(task_point(ee_start, setup.ref_h), 0.03, kHumanRgba);
+    // Markers for the references on the task axes: those in force at the sample when the loop
+    // reports them (a moving human target, a changing alpha), else the ones at t = 0.
+    const bool from_sample = s.ref_h.size() > 0;
+    add_sphere(task_point(ee_start, from_sample ? s.ref_h : setup.ref_h), 0.03, kHumanRgba);
     add_sphere(task_point(ee_start, setup.ref_r), 0.03, kRobotRgba);
-    if (setup.shared_ref.size())
-      add_sphere(task_point(ee_start, setup.shared_ref), 0.035, kSharedRgba);
+    const Vec& shared = from_sample ? s.shared_ref : setup.shared_ref;
+    if (shared.size()) add_sphere(task_point(ee_start, shared), 0.035, kSharedRgba);
     // Arrows: the measured human force above the handle, the robot's effort below it.
     force_scale = std::max({force_scale, norm(s.f_meas), norm(s.u_r)});
     add_arrow(ee, s.f_meas, 0.05, kHumanRgba);
@@ -340,7 +342,7 @@ struct SceneRenderer::Impl {
                   setup.switching ? "switching: " : "", ctrl, s.alpha, fh, ur);
     mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, labels, values, &rcon->con);
     const char* legend =
-        setup.shared_ref.size()
+        setup.shared_ref.size() || setup.switching
             ? "red: human (force, ref)\nblue: robot (effort, ref)\ngreen: shared ref"
             : "red: human (force, ref)\nblue: robot (effort, ref)";
     mjr_overlay(mjFONT_NORMAL, mjGRID_BOTTOMRIGHT, viewport, legend, nullptr, &rcon->con);

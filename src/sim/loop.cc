@@ -53,6 +53,13 @@ std::vector<long> frame_steps(const std::vector<double>& times, double dt) {
   return steps;
 }
 
+void set_shared_ref(Sample& s, const ControllerGains& g) {
+  if (g.type == ControllerType::cgt)
+    s.shared_ref = g.s_r;
+  else
+    s.shared_ref.resize(0);
+}
+
 bool stop_requested(const LoopOutputs& out, double t, LoopResult& r) {
   if (!out.stop || out.stop->load(std::memory_order_relaxed) == 0) return false;
   r.ok = false;
@@ -120,6 +127,7 @@ LoopResult run_stepped(const Scenario& sc, const Game& game, RobotPolicy& robot,
       s.extras.clear();
       engine.extra_values(s.extras);
     }
+    if (is_frame) set_shared_ref(s, robot.gains());
     if (is_output) {
       positions.append(s.z.data());
       if (out.on_output) out.on_output(s);
@@ -205,6 +213,7 @@ LoopResult run_closed_form(const Scenario& sc, const Game& game, const Controlle
     s.u_r = sg.robot.u_r(s.z);
     s.f_meas = s.u_h;
     s.ref_h = sg.ref_h;
+    set_shared_ref(s, sg.robot);
   };
   size_t cur = 0;
   Mat E = expm(segs[0].Fv, out_dt);

@@ -15,6 +15,8 @@ struct Sample {
   double alpha = 0.5;          // the Pareto weight used by this row's efforts
   int active = 0;              // active controller: 0 cgt, 1 lqr, 2 ncgt
   Vec ref_h;                   // the human's target in force for this row's efforts
+  Vec shared_ref;              // CGT's shared reference z_ref in force (empty under LQR, NCGT);
+                               // filled for video frames only
   std::vector<double> q;       // joint positions (MuJoCo engine; empty otherwise)
   std::vector<double> extras;  // Engine::extra_values() at t
 };

@@ -229,6 +229,47 @@ TEST_F(CartVideo, SnapshotPngDecodesAndIsTheFrameAtItsTime) {
   EXPECT_LT(best_diff, 4.0);
 }
 
+// Mean column of the human's reference marker (red sphere, 0.92 0.22 0.18) and its pixel count.
+std::pair<double, int> red_marker_columns(const RgbImage& img) {
+  double cols = 0;
+  int count = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const uint8_t* p = img.px(x, y);
+      if (p[0] > 170 && p[1] < 90 && p[2] < 90) cols += x, ++count;
+    }
+  return {count ? cols / count : -1, count};
+}
+
+TEST(VideoRecorder, HumanMarkerFollowsTheTargetInForce) {
+  // A target that changes mid-run (task.ref_h_schedule) moves the marker: the sample's ref_h
+  // is drawn, not the scenario's t = 0 value. No force, so no red arrow either.
+  const fs::path out = temp_dir() / "moving_target.mp4";
+  const Scenario sc = cart_scenario();
+  VideoSpec spec = small_spec();
+  spec.fps = 2;
+  {
+    VideoRecorder rec(spec, sc, out, {}, RecorderOptions{{}, 0});
+    const std::vector<double> times = VideoRecorder::frame_times(sc.sim.duration, spec.fps);
+    ASSERT_EQ(times.size(), 2u);
+    for (size_t k = 0; k < times.size(); ++k) {
+      Sample s = cart_sample(times[k], 0.0, 0.0);
+      s.ref_h = (Vec(2) << (k == 0 ? 1.0 : -0.5), 0.0).finished();
+      rec.add_frame(s);
+    }
+    rec.finish();
+  }
+  const DecodedVideo v = decode_file(out);
+  ASSERT_EQ(v.frames.size(), 2u);
+  const auto [col0, n0] = red_marker_columns(v.frames[0]);
+  const auto [col1, n1] = red_marker_columns(v.frames[1]);
+  ASSERT_GT(n0, 5);
+  ASSERT_GT(n1, 5);
+  // The side camera looks along -y at the rail: +x is to the right of the picture.
+  EXPECT_GT(col0 - col1, 20.0) << col0 << " " << col1;
+  fs::remove_all(out.parent_path());
+}
+
 // The fallback codec writes a file of the same shape (frames, rate, duration, size).
 TEST(Mp4Encoder, Mpeg4FallbackWritesTheSameTiming) {
   const fs::path dir = temp_dir();
