@@ -5,6 +5,7 @@ include(GoogleTest)
 function(phrisim_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests)  # support/*.h
   phrisim_warnings(${name})
   target_compile_definitions(${name} PRIVATE PHRISIM_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data"
                                              PHRISIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

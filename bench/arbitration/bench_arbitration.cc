@@ -7,10 +7,10 @@
 #include <cstdio>
 #include <cstring>
 
-#include "../../tests/arbitration/games.h"
 #include "controllers/arbitration.h"
 #include "human_models/human.h"
 #include "sim/loop.h"
+#include "support/games.h"
 #ifdef PHRISIM_HAVE_MUJOCO
 #include "sim/mujoco/mujoco_engine.h"
 #endif
@@ -18,9 +18,9 @@
 namespace phrisim {
 namespace {
 
-using arbtest::cartesian6_scenario;
-using arbtest::game_of;
-using arbtest::paper_scenario;
+using support::cartesian6_scenario;
+using support::game_of;
+using support::paper_scenario;
 
 Scenario scenario_of(int dof) { return dof == 1 ? paper_scenario() : cartesian6_scenario(); }
 
@@ -92,11 +92,9 @@ BENCHMARK(BM_SwitchingStepWithHuman)->Arg(1)->Arg(6);
 // the paper's experiment (ref_h 0.6 m, ref_r 0.3 m), with each policy, in the same run:
 // time per step = time per episode / 2000. Engine construction is not timed.
 Scenario ur5_experiment() {
-  Scenario sc = paper_scenario();
-  sc.task.ref_h = arbtest::vec({0.6, 0});
-  sc.task.ref_r = arbtest::vec({0.3, 0});
-  sc.sim.engine = "mujoco";
+  Scenario sc = support::ur5_experiment();
   sc.sim.duration = 2;
+  sc.metrics.windows = {2};
   return sc;
 }
 

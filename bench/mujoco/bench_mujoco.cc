@@ -12,6 +12,7 @@
 #include "controllers/controllers.h"
 #include "sim/mujoco/mujoco_engine.h"
 #include "sim/sample.h"
+#include "support/games.h"
 
 namespace phrisim {
 namespace {
@@ -19,27 +20,7 @@ namespace {
 constexpr long kEpisode = 5000;
 constexpr long kBareEpisode = 200;
 
-Scenario experiment() {
-  Scenario sc;
-  sc.plant = Plant{Mat::Constant(1, 1, 10), Mat::Constant(1, 1, 25), Mat::Zero(1, 1)};
-  sc.task.z0 = Vec::Zero(2);
-  sc.task.ref_h = Vec(2);
-  sc.task.ref_h << 0.6, 0;
-  sc.task.ref_r = Vec(2);
-  sc.task.ref_r << 0.3, 0;
-  Mat Q = Mat::Zero(2, 2);
-  Q.diagonal() << 1, 1e-4;
-  sc.weights = Weights{Q,
-                       Mat::Zero(2, 2),
-                       Mat::Zero(2, 2),
-                       Q,
-                       Mat::Constant(1, 1, 5e-4),
-                       Mat::Constant(1, 1, 5e-4),
-                       Mat(),
-                       Mat()};
-  sc.sim.engine = "mujoco";
-  return sc;
-}
+Scenario experiment() { return support::ur5_experiment(); }
 
 // scenarios/ur5/six_dof.yaml: position and orientation, the human 0.25 m along x, 0.1 m along y
 // and 0.4 rad about z, the robot 0.1 m along x.

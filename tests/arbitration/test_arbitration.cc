@@ -8,17 +8,17 @@
 
 #include "common/error.h"
 #include "controllers/arbitration.h"
-#include "games.h"
 #include "human_models/human.h"
 #include "sim/linear_engine.h"
 #include "sim/loop.h"
+#include "support/games.h"
 
 namespace phrisim {
 namespace {
 
-using arbtest::game_of;
-using arbtest::paper_scenario;
-using arbtest::vec;
+using support::game_of;
+using support::paper_scenario;
+using support::vec;
 
 ArbitrationSpec law(double gain, double amin, double amax, double rate) {
   ArbitrationSpec a;

@@ -4,14 +4,14 @@
 
 #include "common/error.h"
 #include "controllers/gain_table.h"
-#include "games.h"
+#include "support/games.h"
 
 namespace phrisim {
 namespace {
 
-using arbtest::cartesian6_scenario;
-using arbtest::game_of;
-using arbtest::paper_scenario;
+using support::cartesian6_scenario;
+using support::game_of;
+using support::paper_scenario;
 
 // The bound the default table (65 Chebyshev solves resampled onto a 0.0125 logit grid, local
 // cubic) is stated to meet on [0.05, 0.95]:

@@ -7,16 +7,16 @@
 #include <algorithm>
 
 #include "controllers/arbitration.h"
-#include "games.h"
 #include "human_models/human.h"
 #include "sim/linear_engine.h"
 #include "sim/loop.h"
+#include "support/games.h"
 
 namespace phrisim {
 namespace {
 
-using arbtest::cartesian6_scenario;
-using arbtest::game_of;
+using support::cartesian6_scenario;
+using support::game_of;
 
 Vec final_state(const Scenario& sc, const Game& g, const ControllerGains& k, double dt,
                 bool closed) {

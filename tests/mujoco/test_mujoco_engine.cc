@@ -12,34 +12,14 @@
 #include "common/error.h"
 #include "controllers/controllers.h"
 #include "sim/mujoco/mujoco_engine.h"
+#include "support/games.h"
 
 namespace phrisim {
 namespace {
 
 // The paper's experiment: M = 10, D = 25, K = 0; ref_h 0.6 m, ref_r 0.3 m along x.
 Scenario experiment(ControllerType type, double alpha) {
-  Scenario sc;
-  sc.name = "ur5_test";
-  sc.plant = Plant{Mat::Constant(1, 1, 10), Mat::Constant(1, 1, 25), Mat::Zero(1, 1)};
-  sc.task.z0 = Vec::Zero(2);
-  sc.task.ref_h = Vec(2);
-  sc.task.ref_h << 0.6, 0;
-  sc.task.ref_r = Vec(2);
-  sc.task.ref_r << 0.3, 0;
-  Mat Q = Mat::Zero(2, 2);
-  Q.diagonal() << 1, 1e-4;
-  sc.weights.Qhh = Q;
-  sc.weights.Qrr = Q;
-  sc.weights.Qhr = Mat::Zero(2, 2);
-  sc.weights.Qrh = Mat::Zero(2, 2);
-  sc.weights.Rh = Mat::Constant(1, 1, 5e-4);
-  sc.weights.Rr = Mat::Constant(1, 1, 5e-4);
-  sc.controller.type = type;
-  sc.controller.alpha = alpha;
-  sc.sim.engine = "mujoco";
-  sc.sim.duration = 5;
-  sc.sim.dt = 0.001;
-  return sc;
+  return support::ur5_experiment(type, alpha);
 }
 
 ControllerGains gains_for(const Scenario& sc) {

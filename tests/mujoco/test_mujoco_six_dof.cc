@@ -7,21 +7,21 @@
 #include <cstdio>
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "../arbitration/games.h"
 #include "common/error.h"
 #include "controllers/controllers.h"
 #include "sim/mujoco/mujoco_engine.h"
+#include "support/games.h"
 
 namespace phrisim {
 namespace {
 
-using arbtest::coupled_spd;
-using arbtest::vec;
+using support::coupled_spd;
+using support::vec;
 
 // The 6-DOF Cartesian game of the arbitration tests, with targets inside the UR5's reach from
 // its home pose: translational mass 10 kg, rotational inertia 0.5 kg m^2, every matrix coupled.
 Scenario cartesian6_ur5() {
-  Scenario sc = arbtest::cartesian6_scenario();
+  Scenario sc = support::cartesian6_scenario();
   sc.task.ref_h.head(6) = vec({0.25, 0.1, -0.1, 0.2, -0.1, 0.3});
   sc.task.ref_r.head(6) = vec({0.1, -0.05, 0.05, 0.0, 0.1, 0.0});
   sc.sim.engine = "mujoco";

@@ -7,40 +7,20 @@
 #include "human_models/human.h"
 #include "sim/linear_engine.h"
 #include "sim/loop.h"
+#include "support/games.h"
 
 namespace phrisim {
 namespace {
 using Vec2 = Eigen::Vector2d;
 
 Scenario paper_scenario() {
-  Scenario sc;
-  sc.plant = {Mat::Constant(1, 1, 10), Mat::Constant(1, 1, 25), Mat::Zero(1, 1)};
-  sc.task.z0 = Vec::Zero(2);
-  sc.task.ref_h = (Vec(2) << 1, 0).finished();
-  sc.task.ref_r = (Vec(2) << 0.5, 0).finished();
-  Weights& w = sc.weights;
-  w.Qhh = Vec2(1, 1e-4).asDiagonal();
-  w.Qrr = w.Qhh;
-  w.Qhr = w.Qrh = Mat::Zero(2, 2);
-  w.Rh = w.Rr = Mat::Constant(1, 1, 5e-4);
-  sc.sim.duration = 2;
-  sc.sim.dt = 1e-3;
+  Scenario sc = support::paper_scenario();
   sc.metrics.windows = {1, 2};
   return sc;
 }
 
 // Hand-picked stabilising gains: the tests do not depend on any Riccati solver.
-ControllerGains hand_gains(const Game& g) {
-  ControllerGains r;
-  r.type = ControllerType::lqr;
-  r.alpha = 0.5;
-  r.K_h = (Mat(1, 2) << 40, 8).finished();
-  r.K_r = (Mat(1, 2) << 30, 5).finished();
-  r.s_h = g.ref_h;
-  r.s_r = g.ref_r;
-  r.status = SolveStatus::ok;
-  return r;
-}
+ControllerGains hand_gains(const Game& g) { return support::hand_lqr_gains(g); }
 
 Game plain_game(const Scenario& sc) {
   Game g;

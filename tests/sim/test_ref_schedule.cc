@@ -18,6 +18,7 @@
 #include "scenario/loader.h"
 #include "sim/linear_engine.h"
 #include "sim/loop.h"
+#include "support/games.h"
 
 namespace phrisim {
 namespace {
@@ -278,17 +279,7 @@ TEST(RefHSchedule, OneRunEqualsTwoPhasesWhenAlphaMovesBeforeTheChange) {
 // ---- (c) exactness of the closed form across a change -------------------------------------
 
 // Hand gains (no Riccati solver involved): an LQR pair, whose set-points are the references.
-ControllerGains hand_gains(const Game& g) {
-  ControllerGains r;
-  r.type = ControllerType::lqr;
-  r.alpha = 0.5;
-  r.K_h = (Mat(1, 2) << 40, 8).finished();
-  r.K_r = (Mat(1, 2) << 30, 5).finished();
-  r.s_h = g.ref_h;
-  r.s_r = g.ref_r;
-  r.status = SolveStatus::ok;
-  return r;
-}
+ControllerGains hand_gains(const Game& g) { return support::hand_lqr_gains(g); }
 
 // RK4 of [z; J_h; J_r] with the human's reference switching at t_sw, per step of h.
 struct Rk4Out {

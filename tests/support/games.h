@@ -1,12 +1,13 @@
-// Games shared by the arbitration tests and benchmarks: the paper's 1-DOF game and a 6-DOF
-// Cartesian game (position and orientation) with full, coupled 6x6 M, D, K and weights.
+// Scenarios and games shared by the tests and benchmarks: the paper's 1-DOF game, its UR5
+// experiment, a 6-DOF Cartesian game (position and orientation) with full, coupled 6x6 M, D, K
+// and weights, and hand-picked gains that involve no Riccati solver.
 #pragma once
 #include <random>
 
-#include "controllers/game.h"
+#include "controllers/controllers.h"
 #include "scenario/scenario.h"
 
-namespace phrisim::arbtest {
+namespace phrisim::support {
 
 inline Vec vec(std::initializer_list<double> v) {
   Vec out(static_cast<Eigen::Index>(v.size()));
@@ -73,8 +74,36 @@ inline Scenario cartesian6_scenario() {
   return sc;
 }
 
+// The paper's UR5 experiment (docs/ur5-model.md): ref_h 0.6 m, ref_r 0.3 m along base x, 5 s.
+inline Scenario ur5_experiment(ControllerType type = ControllerType::cgt, double alpha = 0.5) {
+  Scenario sc = paper_scenario();
+  sc.name = "ur5_test";
+  sc.task.ref_h = vec({0.6, 0});
+  sc.task.ref_r = vec({0.3, 0});
+  sc.controller.type = type;
+  sc.controller.alpha = alpha;
+  sc.sim.engine = "mujoco";
+  sc.sim.duration = 5;
+  sc.metrics.windows = {5};
+  return sc;
+}
+
+// Hand-picked stabilising 1-DOF gains for the paper plant, an LQR pair whose set-points are the
+// game's references: tests of the loop that must not depend on any Riccati solver.
+inline ControllerGains hand_lqr_gains(const Game& g) {
+  ControllerGains r;
+  r.type = ControllerType::lqr;
+  r.alpha = 0.5;
+  r.K_h = (Mat(1, 2) << 40, 8).finished();
+  r.K_r = (Mat(1, 2) << 30, 5).finished();
+  r.s_h = g.ref_h;
+  r.s_r = g.ref_r;
+  r.status = SolveStatus::ok;
+  return r;
+}
+
 inline Game game_of(const Scenario& sc) {
   return make_game(sc.plant, sc.weights, sc.task.ref_h, sc.task.ref_r);
 }
 
-}  // namespace phrisim::arbtest
+}  // namespace phrisim::support
