@@ -59,6 +59,16 @@ bool same_mat(const Mat& a, const Mat& b) {
          (a.size() == 0 || std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0);
 }
 
+// [[t, value], ...] schedules, bit for bit.
+template <class T, class Same>
+bool same_schedule(const std::vector<std::pair<double, T>>& a,
+                   const std::vector<std::pair<double, T>>& b, Same same_value) {
+  return a.size() == b.size() &&
+         std::equal(a.begin(), a.end(), b.begin(), [&](const auto& p, const auto& q) {
+           return same_double(p.first, q.first) && same_value(p.second, q.second);
+         });
+}
+
 }  // namespace
 
 std::string scenario_to_yaml(const Scenario& s) {
@@ -172,12 +182,7 @@ std::string scenario_difference(const Scenario& a, const Scenario& b) {
       dm(a.task.z0, b.task.z0, "task.z0"),
       dm(a.task.ref_h, b.task.ref_h, "task.ref_h"),
       dm(a.task.ref_r, b.task.ref_r, "task.ref_r"),
-      d(a.task.ref_h_schedule.size() == b.task.ref_h_schedule.size() &&
-            std::equal(a.task.ref_h_schedule.begin(), a.task.ref_h_schedule.end(),
-                       b.task.ref_h_schedule.begin(),
-                       [](const auto& p, const auto& q) {
-                         return same_double(p.first, q.first) && same_mat(p.second, q.second);
-                       }),
+      d(same_schedule(a.task.ref_h_schedule, b.task.ref_h_schedule, same_mat),
         "task.ref_h_schedule"),
       dm(a.weights.Qhh, b.weights.Qhh, "weights.Qhh"),
       dm(a.weights.Qhr, b.weights.Qhr, "weights.Qhr"),
@@ -190,12 +195,7 @@ std::string scenario_difference(const Scenario& a, const Scenario& b) {
       d(a.controller.type == b.controller.type, "controller.type"),
       d(a.controller.switching == b.controller.switching, "controller.type (switching)"),
       dd(a.controller.alpha, b.controller.alpha, "controller.alpha"),
-      d(a.controller.alpha_schedule.size() == b.controller.alpha_schedule.size() &&
-            std::equal(a.controller.alpha_schedule.begin(), a.controller.alpha_schedule.end(),
-                       b.controller.alpha_schedule.begin(),
-                       [](const auto& p, const auto& q) {
-                         return same_double(p.first, q.first) && same_double(p.second, q.second);
-                       }),
+      d(same_schedule(a.controller.alpha_schedule, b.controller.alpha_schedule, same_double),
         "controller.alpha (schedule)"),
       d(a.controller.arbitration.enabled == b.controller.arbitration.enabled,
         "controller.arbitration"),
