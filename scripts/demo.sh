@@ -21,9 +21,9 @@ echo "== the paper's simulations (Sim 1-3, Fig. 4 sweep) on the exact linear pla
 "$phrisim" batch "$root"/scenarios/paper/sim1.yaml "$root"/scenarios/paper/sim2.yaml \
   "$root"/scenarios/paper/sim3.yaml "$root"/scenarios/paper/fig4.yaml -o "$results/paper"
 
-echo "== the Cartesian game in 6 DOF on the UR5 (position and orientation), and the linear model"
-"$phrisim" run "$root/scenarios/ur5/six_dof.yaml" -o "$results/ur5_six_dof"
-"$phrisim" run "$root/scenarios/ur5/six_dof.yaml" --set sim.engine=linear -o "$results/ur5_six_dof_linear"
+echo "== the Cartesian game in 6 DOF on the UR5 (position and orientation, coupled M, D, K), and the linear model"
+"$phrisim" run "$root/scenarios/ur5/six_dof_coupled.yaml" -o "$results/ur5_six_dof"
+"$phrisim" run "$root/scenarios/ur5/six_dof_coupled.yaml" --set sim.engine=linear -o "$results/ur5_six_dof_linear"
 
 echo "== plots"
 "$py" "$root/scripts/plot_paper.py" "$results/paper" "$results/plots"
