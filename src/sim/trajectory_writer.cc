@@ -132,14 +132,18 @@ void TrajectoryWriter::stop_writer() {
 void TrajectoryWriter::close() {
   hand_over_block();
   stop_writer();
+  errno = 0;
   const bool flush_failed = std::fflush(file_) != 0;
-  const int flush_errno = errno;
+  const int flush_errno = flush_failed ? errno : 0;
+  errno = 0;
   const bool close_failed = std::fclose(file_) != 0;
+  const int close_errno = close_failed ? errno : 0;
   file_ = nullptr;
   std::error_code ec;
   if (failed_ || flush_failed || close_failed) {
     fs::remove(part_, ec);
-    const int e = failed_ ? write_errno_ : flush_errno;
+    // The first failure's own errno (a stale errno from an earlier call would mislead).
+    const int e = failed_ ? write_errno_ : flush_failed ? flush_errno : close_errno;
     throw RunError("cannot write " + path_.string() + ": " + std::strerror(e ? e : EIO));
   }
   fs::rename(part_, path_, ec);
