@@ -255,6 +255,12 @@ struct SceneRenderer::Impl {
     return {p[0], p[1], p[2]};
   }
 
+  // |sum_i v_i axis_i|: the size of a task-space vector's part along the drawn axes.
+  double force_norm(const Vec& v) const {
+    const std::array<double, 3> p = task_point({0.0, 0.0, 0.0}, v);
+    return std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+  }
+
   // ee_start + sum_i v_i axis_i over the drawn task axes.
   std::array<double, 3> task_point(const std::array<double, 3>& base, const Vec& v) const {
     std::array<double, 3> p = base;
@@ -328,8 +334,10 @@ struct SceneRenderer::Impl {
 
   void draw_text(const Sample& s) {
     const char* ctrl = controller_name(s.active);
-    const double fh = s.f_meas.size() == 1 ? s.f_meas[0] : norm(s.f_meas);
-    const double ur = s.u_r.size() == 1 ? s.u_r[0] : norm(s.u_r);
+    // 1 DOF: the signed value; more: the size of the force along the drawn (position) axes, so
+    // torques about rotation axes (N m) are not mixed into a number in N.
+    const double fh = s.f_meas.size() == 1 ? s.f_meas[0] : force_norm(s.f_meas);
+    const double ur = s.u_r.size() == 1 ? s.u_r[0] : force_norm(s.u_r);
     char labels[256], values[256];
     if (setup.height < kFullTextHeight) {
       // Small pictures: one line, so the text leaves the scene visible.
