@@ -10,6 +10,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "common/error.h"
 #include "common/numfmt.h"
@@ -185,17 +186,34 @@ IocData read_ioc_csv(const std::filesystem::path& csv) {
 
 // ---------------------------------------------------------------------------------------------
 // (a) gain and set-point
-GainFit fit_gain(const Mat& z, const Mat& u, const IocOptions& opt, const std::string& what) {
+GainFit fit_gain(const Mat& z, const Mat& u, const IocOptions& opt, const std::string& what,
+                 const std::vector<long>& segment_starts) {
   const long N = z.rows();
   const int nz = static_cast<int>(z.cols());
   const int nu = static_cast<int>(u.cols());
   if (N < opt.min_rows)
     throw InputError(what + ": error: " + std::to_string(N) + " rows, fewer than " +
                      std::to_string(opt.min_rows) + ": the data do not determine the gain");
-  const Eigen::RowVectorXd z_mean = z.colwise().mean();
-  const Eigen::RowVectorXd u_mean = u.colwise().mean();
-  Mat Zs = z.rowwise() - z_mean;
-  const Mat Uc = u.rowwise() - u_mean;
+  // Segment j = rows [starts[j], starts[j+1]): one intercept each (u = -K z + c_j), i.e. the
+  // regression on data centred within each segment. One segment is the plain regression.
+  std::vector<long> starts = {0};
+  for (long r : segment_starts) {
+    if (!(r > starts.back() && r < N))
+      throw std::invalid_argument("fit_gain: segment starts must increase within (0, rows)");
+    starts.push_back(r);
+  }
+  starts.push_back(N);
+  const int m = static_cast<int>(starts.size()) - 1;
+  Mat z_means(m, nz), u_means(m, nu);
+  Mat Zs(N, nz), Uc(N, nu);
+  for (int j = 0; j < m; ++j) {
+    const long r0 = starts[static_cast<size_t>(j)], len = starts[static_cast<size_t>(j) + 1] - r0;
+    z_means.row(j) = z.middleRows(r0, len).colwise().mean();
+    u_means.row(j) = u.middleRows(r0, len).colwise().mean();
+    Zs.middleRows(r0, len) = z.middleRows(r0, len).rowwise() - z_means.row(j);
+    Uc.middleRows(r0, len) = u.middleRows(r0, len).rowwise() - u_means.row(j);
+  }
+  const Eigen::RowVectorXd z_mean = z.colwise().mean();  // the level, for the variation check
   Vec scale(nz);
   for (int j = 0; j < nz; ++j) {
     scale(j) = Zs.col(j).norm() / std::sqrt(static_cast<double>(N));
@@ -219,12 +237,14 @@ GainFit fit_gain(const Mat& z, const Mat& u, const IocOptions& opt, const std::s
   const Mat B = qr.solve(Uc);  // nz x nu, Uc ~ Zs B
   GainFit g;
   g.K = -(scale.cwiseInverse().asDiagonal() * B).transpose();
-  g.c = u_mean.transpose() + g.K * z_mean.transpose();
+  for (int j = 0; j < m; ++j)
+    g.c_segments.push_back(u_means.row(j).transpose() + g.K * z_means.row(j).transpose());
+  g.c = g.c_segments.front();
   const Mat E = Uc - Zs * B;
   const double un = u.norm();
   g.residual = un > 0 ? E.norm() / un : 0.0;
   g.condition = cond;
-  const double dof_left = std::max<double>(1.0, static_cast<double>(N - nz - 1));
+  const double dof_left = std::max<double>(1.0, static_cast<double>(N - nz - m));
   const Mat Su = E.transpose() * E / dof_left;  // nu x nu
   const Mat Ginv = eig.eigenvectors() * eig.eigenvalues().cwiseInverse().asDiagonal() *
                    eig.eigenvectors().transpose();
@@ -497,7 +517,20 @@ IocFit fit_ioc(const IocData& data, const Game& game, ControllerType type, doubl
   fit.game = type;
   fit.alpha = alpha;
   fit.samples = data.rows();
-  const GainFit gh = fit_gain(data.z, data.u_h, opt, data.source + " (uh_*)");
+  // Rows at or after a set-point change time start a new segment (the loop's rule: the first
+  // sample at or after t is under the new target).
+  std::vector<long> starts;
+  for (double tc : opt.setpoint_changes) {
+    const double tol = 1e-9 * std::max(1.0, std::abs(tc));
+    long r = 0;
+    while (r < data.rows() && data.t(r) < tc - tol) ++r;
+    if (r == 0 || r >= data.rows() || (!starts.empty() && r <= starts.back()))
+      throw InputError(data.source + ": error: the set-point change at t = " + fmt_double(tc) +
+                       " s has no rows of its own in the data (t from " + fmt_double(data.t(0)) +
+                       " to " + fmt_double(data.t(data.rows() - 1)) + " s)");
+    starts.push_back(r);
+  }
+  const GainFit gh = fit_gain(data.z, data.u_h, opt, data.source + " (uh_*)", starts);
   fit.gain = gh.K;
   fit.gain_residual = gh.residual;
   fit.condition = gh.condition;
@@ -511,13 +544,18 @@ IocFit fit_ioc(const IocData& data, const Game& game, ControllerType type, doubl
         "is not determined by the data");
   fit.setpoint = Vec::Zero(ns);
   fit.setpoint.head(n) = svd.solve(gh.c);
+  for (size_t j = 1; j < gh.c_segments.size(); ++j) {
+    Vec s = Vec::Zero(ns);
+    s.head(n) = svd.solve(gh.c_segments[j]);
+    fit.setpoint_schedule.emplace_back(opt.setpoint_changes[j - 1], s);
+  }
 
   if (type != ControllerType::lqr) {
     if (opt.K_r.size() != 0) {
       fit.K_r = opt.K_r;
       fit.K_r_source = "given";
     } else if (data.u_r.cols() == n) {
-      fit.K_r = fit_gain(data.z, data.u_r, opt, data.source + " (ur_*)").K;
+      fit.K_r = fit_gain(data.z, data.u_r, opt, data.source + " (ur_*)", starts).K;
       fit.K_r_source = "data";
     } else {
       const ControllerGains robot = solve_controller(game, type, alpha);
@@ -552,13 +590,11 @@ IocFit fit_ioc_from_csv(const std::filesystem::path& csv, const Scenario& sc) {
                      "lqr or ncgt (got switching)");
   if (!sc.controller.alpha_schedule.empty() || sc.controller.arbitration.enabled)
     throw InputError(where + ": error: ioc needs a constant controller.alpha");
-  if (!sc.task.ref_h_schedule.empty())
-    throw InputError(where +
-                     ": error: ioc fits one set-point: task.ref_h_schedule must be empty (got " +
-                     std::to_string(sc.task.ref_h_schedule.size()) + " entries)");
   const IocData data = read_ioc_csv(csv);
   const Game game = make_game(sc.plant, sc.weights, sc.task.ref_h, sc.task.ref_r);
-  return fit_ioc(data, game, sc.controller.type, sc.controller.alpha);
+  IocOptions opt;
+  for (const auto& entry : sc.task.ref_h_schedule) opt.setpoint_changes.push_back(entry.first);
+  return fit_ioc(data, game, sc.controller.type, sc.controller.alpha, opt);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -591,6 +627,13 @@ std::string ioc_fit_to_yaml(const IocFit& f) {
   o << "  alpha: " << yaml_number(f.alpha) << "\n";
   o << "  gain: " << yaml_mat(f.gain) << "\n";
   o << "  setpoint: " << yaml_vec(f.setpoint) << "\n";
+  if (!f.setpoint_schedule.empty()) {
+    o << "  setpoint_schedule: [";  // the set-point from t on (task.ref_h_schedule's times)
+    for (size_t j = 0; j < f.setpoint_schedule.size(); ++j)
+      o << (j ? ", " : "") << "[" << yaml_number(f.setpoint_schedule[j].first) << ", "
+        << yaml_vec(f.setpoint_schedule[j].second) << "]";
+    o << "]\n";
+  }
   o << "  weights:\n";
   o << "    Qhh: " << yaml_mat(f.Qhh) << "\n";
   o << "    Rh: " << yaml_mat(f.Rh) << "\n";
@@ -771,6 +814,17 @@ IocFit read_ioc_fit(const std::filesystem::path& path) {
         have_gain = true;
       } else if (k == "setpoint") {
         fit.setpoint = vector_of(file, v, "ioc.setpoint");
+      } else if (k == "setpoint_schedule") {
+        if (!v.IsSequence())
+          throw InputError(loc_of(file, v), "ioc.setpoint_schedule must be a list of [t, [...]]");
+        for (const YAML::Node& e : v) {
+          if (!e.IsSequence() || e.size() != 2)
+            throw InputError(loc_of(file, e), "ioc.setpoint_schedule entries must be [t, [...]]");
+          const double t = number_of(file, e[0], "ioc.setpoint_schedule t");
+          if (!fit.setpoint_schedule.empty() && !(t > fit.setpoint_schedule.back().first))
+            throw InputError(loc_of(file, e[0]), "ioc.setpoint_schedule times must increase");
+          fit.setpoint_schedule.emplace_back(t, vector_of(file, e[1], "ioc.setpoint_schedule"));
+        }
       } else if (k == "weights") {
         weights = v;
         have_weights = true;
@@ -798,10 +852,11 @@ IocFit read_ioc_fit(const std::filesystem::path& path) {
       } else if (k == "robot_gain_source") {
         fit.K_r_source = v.IsScalar() ? v.Scalar() : "";
       } else {
-        throw InputError(loc_of(file, v),
-                         "unknown key 'ioc." + k +
-                             "' (expected game, alpha, gain, setpoint, weights, std_errors, "
-                             "gain_residual, weight_residual, samples, ...)");
+        throw InputError(
+            loc_of(file, v),
+            "unknown key 'ioc." + k +
+                "' (expected game, alpha, gain, setpoint, setpoint_schedule, weights, std_errors, "
+                "gain_residual, weight_residual, samples, ...)");
       }
     }
     (void)have_game;

@@ -3,7 +3,8 @@
 //
 // Step (a), the gain: ordinary least squares of u_h on [z, 1] (u_h = -K z + c), with a
 // condition check on the centred, column-standardised regressors; s = [K_x^-1 c; 0] (the
-// set-point's velocity components are 0).
+// set-point's velocity components are 0). With set-point changes (task.ref_h_schedule) each
+// segment of rows gets its own intercept c_j, hence its own set-point, and K is shared.
 // Step (b), the weights: the optimality conditions of the assumed game are linear in the
 // unknowns (diag Qhh, Rh symmetric, P symmetric) once the gains are fixed:
 //   LQR :  A'P + P A - K_h'R_h K_h + a Qhh + (1-a) Qrh = 0,            B_h'P = R_h K_h
@@ -54,15 +55,20 @@ struct IocOptions {
   // have them, else taken from the robot's controller solved on the scenario's game.
   Mat K_r;
   double fd_step = 1e-6;  // relative step of the finite differences for the standard errors
+  // Times at which the human's set-point may change (task.ref_h_schedule): the rows from each
+  // on get an intercept of their own in step (a); the gain is shared. Increasing; each must
+  // leave rows on both sides.
+  std::vector<double> setpoint_changes;
 };
 
 struct IocFit {
   ControllerType game = ControllerType::cgt;  // the game the fit assumed
   double alpha = 0.5;
-  Mat gain;                           // K_h (n x 2n), u_h = -K_h (z - s)
-  Vec setpoint;                       // s (2n), velocity components 0
-  Mat Qhh;                            // 2n x 2n, diagonal
-  Mat Rh;                             // n x n
+  Mat gain;      // K_h (n x 2n), u_h = -K_h (z - s)
+  Vec setpoint;  // s (2n), velocity components 0 (the first segment's)
+  std::vector<std::pair<double, Vec>> setpoint_schedule;  // [t, s] from each set-point change on
+  Mat Qhh;                                                // 2n x 2n, diagonal
+  Mat Rh;                                                 // n x n
   Mat Qhh_std_error;                  // 2n x 2n diagonal (0 where fixed by the normalisation)
   Mat Rh_std_error;                   // n x n
   Mat K_r;                            // the robot gain the inverse problem used (empty for LQR)
@@ -79,13 +85,16 @@ struct IocFit {
 // (a) only: gain, set-point, residual and the covariance of vec(K_h) (column-major, n*2n).
 struct GainFit {
   Mat K;
-  Vec c;
+  Vec c;                        // the first segment's intercept
+  std::vector<Vec> c_segments;  // one intercept per segment
   Vec setpoint;
   double residual = 0;
   double condition = 0;
   Mat cov_vecK;
 };
-GainFit fit_gain(const Mat& z, const Mat& u, const IocOptions& opt, const std::string& what);
+// `segment_starts`: the rows at which a new intercept starts (increasing, inside (0, rows)).
+GainFit fit_gain(const Mat& z, const Mat& u, const IocOptions& opt, const std::string& what,
+                 const std::vector<long>& segment_starts = {});
 
 // (b) only: the weights for which `game` (plant and the robot's weights) yields K_h. Throws
 // RunError with the reason when no admissible weights exist.

@@ -447,6 +447,111 @@ TEST(IocFitFile, RoundTripsExactly) {
   EXPECT_EQ(back.normalised, fit.normalised);
 }
 
+// ---- a human whose target moves (task.ref_h_schedule) ------------------------------------
+// Noisy data with the set-points changing at the start of episodes 2 and 3 (t = 11 s and 22 s):
+// the true set-points of each episode (CGT: the shared reference of the moved targets).
+struct MovingTarget {
+  IocData data;
+  std::vector<double> changes;
+  std::vector<Vec> setpoints;  // s_h per episode
+};
+MovingTarget moving_target_data(const Game& g, ControllerType type, uint64_t seed) {
+  ControllerGains gains = solve_controller(g, type, 0.5);
+  EXPECT_TRUE(gains.ok()) << gains.message;
+  const double peak = peak_effort(exact_data(g, gains));
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal(0.0, 0.05 * peak);
+  const int n = g.dof(), ns = g.n_state();
+  MovingTarget m;
+  m.data.source = "generated";
+  Vec z0 = Vec::Zero(ns);
+  const double targets[3] = {1.0, -0.6, 0.4};
+  for (int e = 0; e < 3; ++e) {
+    Vec ref_h = Vec::Zero(ns);
+    ref_h.head(n).setConstant(targets[e]);
+    gains.set_references(ref_h, g.ref_r);
+    if (e > 0) m.changes.push_back(m.data.t(m.data.rows() - 1) + 1.0);  // simulate's next t
+    m.setpoints.push_back(gains.s_h);
+    test::simulate(
+        g, gains.K_h, gains.s_h, gains.K_r, gains.s_r, z0, 10000, 0.001,
+        [&](int) {
+          Vec w(n);
+          for (int i = 0; i < n; ++i) w(i) = normal(rng);
+          return w;
+        },
+        m.data);
+    z0 = m.data.z.row(m.data.rows() - 1).transpose();  // the run goes on from where it was
+  }
+  return m;
+}
+
+TEST(IocMovingTarget, OneInterceptPerSegmentRecoversWeightsAndEverySetPoint) {
+  const Game g = test::identifiable_game_1dof();
+  for (ControllerType type : {ControllerType::lqr, ControllerType::cgt, ControllerType::ncgt}) {
+    const MovingTarget m = moving_target_data(g, type, 5);
+    IocOptions opt;
+    opt.setpoint_changes = m.changes;
+    const IocFit fit = fit_ioc(m.data, g, type, 0.5, opt);
+    const Truth t = expected(g, fit);
+    for (int i = 0; i < 2; ++i)
+      EXPECT_NEAR(fit.Qhh(i, i) / t.Qhh(i, i), 1.0, 0.05) << to_string(type) << " Qhh " << i;
+    EXPECT_NEAR(fit.Rh(0, 0) / t.Rh(0, 0), 1.0, 0.05) << to_string(type);
+    ASSERT_EQ(fit.setpoint_schedule.size(), 2u);
+    EXPECT_NEAR(fit.setpoint(0), m.setpoints[0](0), 0.01) << to_string(type);
+    for (size_t j = 0; j < 2; ++j) {
+      EXPECT_EQ(fit.setpoint_schedule[j].first, m.changes[j]);
+      EXPECT_NEAR(fit.setpoint_schedule[j].second(0), m.setpoints[j + 1](0), 0.01)
+          << to_string(type) << " segment " << j + 1;
+      EXPECT_EQ(fit.setpoint_schedule[j].second(1), 0.0);
+    }
+    // Ignoring the changes forces one set-point on three: the gain fit is visibly worse, or
+    // the biased gain is optimal for no admissible weights at all.
+    try {
+      const IocFit one = fit_ioc(m.data, g, type, 0.5);
+      EXPECT_GT(one.gain_residual, 1.5 * fit.gain_residual) << to_string(type);
+      EXPECT_TRUE(one.setpoint_schedule.empty());
+    } catch (const RunError& e) {
+      std::printf("%s without the changes: %s\n", to_string(type), e.what());
+    }
+  }
+}
+
+TEST(IocMovingTarget, NoChangesIsThePlainFitAndTheScheduleRoundTrips) {
+  const Game g = test::identifiable_game_1dof();
+  const ControllerGains gains = solve_controller(g, ControllerType::cgt, 0.5);
+  const IocData d = noisy_data(g, gains, 0.05, 3, 2, 3000);
+  const GainFit plain = fit_gain(d.z, d.u_h, IocOptions{}, "d");
+  // One segment by hand: the centred least squares u - mean(u) = -K (z - mean(z)).
+  const Eigen::RowVectorXd zm = d.z.colwise().mean(), um = d.u_h.colwise().mean();
+  const Mat Zc = d.z.rowwise() - zm, Uc = d.u_h.rowwise() - um;
+  const Mat K = -Zc.colPivHouseholderQr().solve(Uc).transpose();
+  EXPECT_LT((plain.K - K).norm(), 1e-10 * K.norm());
+  EXPECT_LT((plain.c - (um.transpose() + K * zm.transpose())).norm(), 1e-9);
+  ASSERT_EQ(plain.c_segments.size(), 1u);
+
+  MovingTarget m = moving_target_data(g, ControllerType::cgt, 9);
+  IocOptions opt;
+  opt.setpoint_changes = m.changes;
+  const IocFit fit = fit_ioc(m.data, g, ControllerType::cgt, 0.5, opt);
+  const IocFit back = read_ioc_fit(write_file("moving.yaml", ioc_fit_to_yaml(fit)));
+  ASSERT_EQ(back.setpoint_schedule.size(), fit.setpoint_schedule.size());
+  for (size_t j = 0; j < fit.setpoint_schedule.size(); ++j) {
+    EXPECT_EQ(back.setpoint_schedule[j].first, fit.setpoint_schedule[j].first);
+    EXPECT_TRUE(
+        (back.setpoint_schedule[j].second.array() == fit.setpoint_schedule[j].second.array())
+            .all());
+  }
+  // A change with no rows after it (or before it) is refused, naming the time.
+  IocOptions late;
+  late.setpoint_changes = {1e6};
+  try {
+    (void)fit_ioc(m.data, g, ControllerType::cgt, 0.5, late);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("t = 1e+06 s has no rows"), std::string::npos) << e.what();
+  }
+}
+
 TEST(IocFitFile, ErrorsPointAtFileLineColumn) {
   struct Case {
     std::string text, expect;
