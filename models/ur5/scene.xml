@@ -31,6 +31,9 @@
 
   <default>
     <geom contype="0" conaffinity="0"/>
+    <!-- armature: the motors' rotor inertia reflected through the ~100:1 drives (as in MuJoCo
+         Menagerie's UR5e); without it the wrist is too light for the one-step-late force
+         compensation of a human torque (docs/ur5-model.md). -->
     <joint type="hinge" axis="0 0 1" armature="0.1" damping="0"/>
     <motor ctrllimited="true"/>
   </default>
