@@ -9,7 +9,6 @@ controller, the handle's position (x, y, z) and rotation vector (rx, ry, rz) ove
 solid and the linear model dashed, and prints the largest differences.
 """
 import argparse
-import csv
 import os
 import sys
 
@@ -18,19 +17,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from plot_experiment import read_trajectory  # noqa: E402  (same folder)
+
 CONTROLLERS = ["cgt", "lqr", "ncgt"]
 NAMES = ["x", "y", "z", "rx", "ry", "rz"]
-
-
-def read_trajectory(path):
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    head = rows[0]
-    cols = {name: [] for name in head}
-    for r in rows[1:]:
-        for name, v in zip(head, r):
-            cols[name].append(float(v))
-    return cols
 
 
 def main():
