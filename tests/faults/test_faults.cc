@@ -272,14 +272,19 @@ class Signals : public Faults {
     }
     return false;
   }
+  // Starts the long run and waits until it writes its trajectory; a run that never does is
+  // killed and reaped (false).
+  bool start_running(const fs::path& out, pid_t& pid) {
+    pid = start_long_run(out);
+    if (wait_until_running(out)) return true;
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, nullptr, 0);
+    return false;
+  }
   void expect_interrupted(int sig, int code) {
     const fs::path out = dir_ / "out";
-    const pid_t pid = start_long_run(out);
-    if (!wait_until_running(out)) {
-      ::kill(pid, SIGKILL);
-      ::waitpid(pid, nullptr, 0);
-      FAIL() << "the run did not start writing its trajectory";
-    }
+    pid_t pid = 0;
+    ASSERT_TRUE(start_running(out, pid)) << "the run did not start writing its trajectory";
     ::kill(pid, sig);
     const Result r = wait_for(pid, dir_ / "stderr.txt");
     EXPECT_EQ(r.code, code) << r.err;
@@ -306,12 +311,8 @@ TEST_F(Signals, SigtermStopsTheRunAndMarksItInterrupted) { expect_interrupted(SI
 
 TEST_F(Signals, SecondSignalExitsAtOnce) {
   const fs::path out = dir_ / "out";
-  const pid_t pid = start_long_run(out);
-  if (!wait_until_running(out)) {
-    ::kill(pid, SIGKILL);
-    ::waitpid(pid, nullptr, 0);
-    FAIL() << "the run did not start writing its trajectory";
-  }
+  pid_t pid = 0;
+  ASSERT_TRUE(start_running(out, pid)) << "the run did not start writing its trajectory";
   // Stopped, the process receives both signals before it can act on the first: SIGINT starts
   // the clean stop, SIGTERM (delivered right after) is the second signal.
   ::kill(pid, SIGSTOP);

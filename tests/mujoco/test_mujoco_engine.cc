@@ -13,6 +13,7 @@
 #include "controllers/controllers.h"
 #include "sim/mujoco/mujoco_engine.h"
 #include "support/games.h"
+#include "support/ur5_scene.h"
 
 namespace phrisim {
 namespace {
@@ -29,12 +30,7 @@ ControllerGains gains_for(const Scenario& sc) {
   return k;
 }
 
-struct Shared : ::testing::Test {
-  static void SetUpTestSuite() { scene = load_ur5_scene(); }
-  static void TearDownTestSuite() { scene.reset(); }
-  static std::shared_ptr<const MujocoScene> scene;
-};
-std::shared_ptr<const MujocoScene> Shared::scene;
+struct Shared : support::Ur5SceneTest {};
 
 struct RunRecord {
   std::vector<double> x, v, extras, orth, rot, torque_ratio;

@@ -11,6 +11,7 @@
 #include "controllers/controllers.h"
 #include "sim/mujoco/mujoco_engine.h"
 #include "support/games.h"
+#include "support/ur5_scene.h"
 
 namespace phrisim {
 namespace {
@@ -31,12 +32,7 @@ Scenario cartesian6_ur5() {
   return sc;
 }
 
-struct SixDof : ::testing::Test {
-  static void SetUpTestSuite() { scene = load_ur5_scene(); }
-  static void TearDownTestSuite() { scene.reset(); }
-  static std::shared_ptr<const MujocoScene> scene;
-};
-std::shared_ptr<const MujocoScene> SixDof::scene;
+struct SixDof : support::Ur5SceneTest {};
 
 // Runs the engine in closed loop with constant gains; returns z at every step.
 std::vector<Vec> run(MujocoEngine& e, const ControllerGains& k, long steps, std::string* reason) {

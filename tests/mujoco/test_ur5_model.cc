@@ -13,6 +13,7 @@
 #include "sim/mujoco/mujoco_messages.h"
 #include "sim/mujoco/mujoco_scene.h"
 #include "sim/mujoco/ur5_urdf.h"
+#include "support/ur5_scene.h"
 
 namespace phrisim {
 namespace {
@@ -36,12 +37,7 @@ Eigen::Isometry3d dh_flange(const std::array<double, 6>& q) {
   return out;
 }
 
-struct Fixture : ::testing::Test {
-  static void SetUpTestSuite() { scene = load_ur5_scene(); }
-  static void TearDownTestSuite() { scene.reset(); }
-  static std::shared_ptr<const MujocoScene> scene;
-};
-std::shared_ptr<const MujocoScene> Fixture::scene;
+struct Fixture : support::Ur5SceneTest {};
 
 using Ur5Model = Fixture;
 

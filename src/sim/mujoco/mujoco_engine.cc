@@ -141,6 +141,7 @@ MujocoEngine::MujocoEngine(std::shared_ptr<const MujocoScene> scene, const Scena
   for (int i : index) {
     axes_.push_back(base_R_.col(i % 3));
     rotation_.push_back(i >= 3);
+    base_coord_.push_back(i % 3);
     has_rotation_ = has_rotation_ || i >= 3;
   }
   filtered_ = Vec::Zero(n_);
@@ -186,7 +187,7 @@ MujocoEngine::MujocoEngine(std::shared_ptr<const MujocoScene> scene, const Scena
     for (int i = 0; i < n_; ++i) {
       const auto k = static_cast<size_t>(i);
       if (rotation_[k])
-        phidot_b += v0(i) * (base_R_.transpose() * axes_[k]);
+        phidot_b(base_coord_[k]) += v0(i);
       else
         tw.head<3>() += v0(i) * axes_[k];
     }
@@ -241,9 +242,8 @@ void MujocoEngine::read_state() {
   for (int i = 0; i < n_; ++i) {
     const auto k = static_cast<size_t>(i);
     if (rotation_[k]) {
-      const Eigen::Vector3d a_b = base_R_.transpose() * axes_[k];  // a unit vector of the base
-      z_(i) = a_b.dot(phi_b);
-      z_(n_ + i) = a_b.dot(phidot_b);
+      z_(i) = phi_b(base_coord_[k]);
+      z_(n_ + i) = phidot_b(base_coord_[k]);
     } else {
       z_(i) = axes_[k].dot(dp);
       z_(n_ + i) = axes_[k].dot(vel_);

@@ -106,6 +106,7 @@ class MujocoEngine : public Engine {
   int n_ = 1;
   std::vector<Eigen::Vector3d> axes_;  // world directions of the task axes
   std::vector<bool> rotation_;         // task axis i is a rotation axis
+  std::vector<int> base_coord_;        // its base-frame coordinate: 0..2 (x, y, z or rx, ry, rz)
   bool has_rotation_ = false;
   std::string axes_text_ = "x";  // for messages
   Eigen::Vector3d p0_, base_pos_;
