@@ -249,6 +249,28 @@ class Converter {
     return n.text;
   }
 
+  // A [[t, value], ...] schedule at `path`: each entry must be a pair with a time in `times`,
+  // strictly increasing; `value(i, t, node, entry_path)` reads the value.
+  template <class ReadValue>
+  void schedule(const YNode& list, const std::string& path, const char* value_name, Range times,
+                ReadValue value) const {
+    double prev_t = 0;
+    for (size_t i = 0; i < list.items.size(); ++i) {
+      const YNode& pair = list.items[i];
+      const std::string p = path + "[" + std::to_string(i) + "]";
+      if (!pair.is_seq() || pair.items.size() != 2)
+        fail(pair.loc, p + ": expected a pair [t, " + value_name + "], got " +
+                           (pair.is_seq() ? "a list of " + std::to_string(pair.items.size())
+                                          : describe(pair)));
+      const double t = number(pair.items[0], p + " time", times);
+      if (i > 0 && !(t > prev_t))
+        fail(pair.items[0].loc, p + ": schedule times must increase strictly (got " +
+                                    fmt_double(t) + " after " + fmt_double(prev_t) + ")");
+      value(t, pair, p);
+      prev_t = t;
+    }
+  }
+
   std::string choice(const YNode* map, const std::string& key, const std::string& sec,
                      const std::string& def, std::initializer_list<const char*> allowed) const {
     const YNode* n = get(map, key);
@@ -487,22 +509,12 @@ Scenario convert_scenario(const YNode& root, const std::string& source_file,
       c.fail(sch->loc,
              "task.ref_h_schedule: expected a list of [t, ref_h] pairs ([] for none), got " +
                  describe(*sch));
-    double prev_t = 0;
-    for (size_t i = 0; i < sch->items.size(); ++i) {
-      const YNode& pair = sch->items[i];
-      const std::string p = "task.ref_h_schedule[" + std::to_string(i) + "]";
-      if (!pair.is_seq() || pair.items.size() != 2)
-        c.fail(pair.loc, p + ": expected a pair [t, ref_h], got " +
-                             (pair.is_seq() ? "a list of " + std::to_string(pair.items.size())
-                                            : describe(pair)));
-      const double t = c.number(pair.items[0], p + " time", Range::positive);
-      if (i > 0 && !(t > prev_t))
-        c.fail(pair.items[0].loc, p + ": schedule times must increase strictly (got " +
-                                      fmt_double(t) + " after " + fmt_double(prev_t) + ")");
-      s.task.ref_h_schedule.emplace_back(t, c.vector(pair.items[1], p + " ref_h", 2 * n, n2));
-      ref_h_schedule_times.push_back(&pair.items[0]);
-      prev_t = t;
-    }
+    c.schedule(*sch, "task.ref_h_schedule", "ref_h", Range::positive,
+               [&](double t, const YNode& pair, const std::string& p) {
+                 s.task.ref_h_schedule.emplace_back(
+                     t, c.vector(pair.items[1], p + " ref_h", 2 * n, n2));
+                 ref_h_schedule_times.push_back(&pair.items[0]);
+               });
   }
 
   // weights
@@ -579,22 +591,11 @@ Scenario convert_scenario(const YNode& root, const std::string& source_file,
     if (a->is_seq()) {
       if (a->items.empty())
         c.fail(a->loc, "controller.alpha: a schedule needs at least one [t, alpha] pair");
-      double prev_t = -1;
-      for (size_t i = 0; i < a->items.size(); ++i) {
-        const YNode& pair = a->items[i];
-        const std::string p = "controller.alpha[" + std::to_string(i) + "]";
-        if (!pair.is_seq() || pair.items.size() != 2)
-          c.fail(pair.loc, p + ": expected a pair [t, alpha], got " +
-                               (pair.is_seq() ? "a list of " + std::to_string(pair.items.size())
-                                              : describe(pair)));
-        const double t = c.number(pair.items[0], p + " time", Range::nonneg);
-        if (i > 0 && !(t > prev_t))
-          c.fail(pair.items[0].loc, p + ": schedule times must increase strictly (got " +
-                                        fmt_double(t) + " after " + fmt_double(prev_t) + ")");
-        const double al = c.number(pair.items[1], p + " alpha", Range::open01);
-        s.controller.alpha_schedule.emplace_back(t, al);
-        prev_t = t;
-      }
+      c.schedule(*a, "controller.alpha", "alpha", Range::nonneg,
+                 [&](double t, const YNode& pair, const std::string& p) {
+                   s.controller.alpha_schedule.emplace_back(
+                       t, c.number(pair.items[1], p + " alpha", Range::open01));
+                 });
       // Held constant before the first point, and times are >= 0: alpha(0) is the first value.
       s.controller.alpha = s.controller.alpha_schedule.front().second;
     } else if (a->is_scalar()) {
