@@ -17,6 +17,7 @@
 
 #include "batch/progress.h"
 #include "batch/records.h"
+#include "common/atomic_file.h"
 #include "common/error.h"
 #include "runner/runner.h"
 #include "runner/stop_signals.h"
@@ -34,6 +35,7 @@ Shard parse_shard(const std::string& text) {
   Shard s;
   s.index = std::stoi(m[1]);
   s.count = std::stoi(m[2]);
+  s.given = true;
   if (s.count < 1) throw InputError("--shard " + text + ": error: N must be at least 1");
   if (s.index < 1 || s.index > s.count)
     throw InputError("--shard " + text + ": error: I must be in 1.." + std::to_string(s.count) +
@@ -41,23 +43,8 @@ Shard parse_shard(const std::string& text) {
   return s;
 }
 
-std::string text_hash(const std::string& text) {
-  uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
 fs::path point_dir(const fs::path& root, const LoadedScenario& file, const ScenarioPoint& p) {
   return file.has_sweep ? root / file.name / p.folder : root / file.name;
-}
-
-fs::path point_tmp_dir(const fs::path& final_dir) {
-  return final_dir.parent_path() / (".tmp-" + final_dir.filename().string());
 }
 
 int batch_exit_code(const BatchResult& r) {
@@ -80,7 +67,7 @@ void remove_tree(const fs::path& p) {
 
 // Runs one point into its temporary folder and renames it into place when complete. Never
 // throws: failures become a failed outcome with the reason.
-PointOutcome run_job(const Job& job, const ScenarioPoint& point, const std::string& hash,
+PointOutcome run_job(const Job& job, const ScenarioPoint& point, const PointRecord& record,
                      const RunOptions& opt) {
   PointOutcome failed;
   failed.folder = point.folder;
@@ -93,7 +80,7 @@ PointOutcome run_job(const Job& job, const ScenarioPoint& point, const std::stri
     }
     move_into_place(job.tmp_dir, job.final_dir);
     // The index is made from the summary as written, so a resumed batch writes the same one.
-    if (auto o = read_complete_point(job.final_dir, point.folder, hash)) return *o;
+    if (auto o = read_complete_point(job.final_dir, record)) return *o;
     throw RunError("cannot read back " + (job.final_dir / "summary.json").string());
   } catch (const std::exception& e) {
     std::error_code ec;
@@ -104,12 +91,21 @@ PointOutcome run_job(const Job& job, const ScenarioPoint& point, const std::stri
   return failed;
 }
 
+std::vector<std::string> folders_of(const LoadedScenario& f) {
+  std::vector<std::string> folders;
+  for (const ScenarioPoint& p : f.points) folders.push_back(p.folder);
+  return folders;
+}
+
 void check_names(const std::vector<LoadedScenario>& files) {
   static const std::regex shard_manifest(R"(^shard-\d+-of-\d+\.json$)");
   std::set<std::string> seen;
   for (const LoadedScenario& f : files) {
-    if (f.name == "report.md" || f.name == "plots" || f.name.rfind(".tmp-", 0) == 0 ||
-        f.name.rfind(".old-", 0) == 0 || std::regex_match(f.name, shard_manifest))
+    // The batch's own names, its folders' siblings, hidden markers and writers' temporaries.
+    const bool temporary = f.name.find(kTempMarker) != std::string::npos ||
+                           (f.name.size() >= 5 && f.name.ends_with(".part"));
+    if (f.name == "report.md" || f.name == "plots" || f.name.front() == '.' || temporary ||
+        std::regex_match(f.name, shard_manifest))
       throw InputError(f.path + ": error: the name '" + f.name +
                        "' is reserved for the batch's own files (choose another `name`)");
     if (!seen.insert(f.name).second)
@@ -125,6 +121,16 @@ BatchResult run_batch(const std::vector<LoadedScenario>& files, const BatchOptio
   const std::vector<FileRecord> records = file_records(files);
   const fs::path& root = opt.out;
   ensure_directory(root);
+  // One writer per folder: a second batch on it fails (shards sharing a folder lock their own
+  // name, and each touches only its points).
+  const DirLock lock(root, opt.shard.active() ? ".phrisim-shard-" + std::to_string(opt.shard.index) +
+                                                    "-of-" + std::to_string(opt.shard.count) +
+                                                    ".lock"
+                                              : std::string(".phrisim.lock"));
+  std::vector<std::pair<std::string, std::string>> names;
+  for (const LoadedScenario& f : files) names.emplace_back(f.name, f.path);
+  claim_names(root, names);  // refuses a name whose results here came from another file
+  remove_stale_temporaries(root);
 
   // Plan: this shard's points, the complete ones taken as they are under --resume.
   BatchResult result;
@@ -134,7 +140,13 @@ BatchResult run_batch(const std::vector<LoadedScenario>& files, const BatchOptio
   size_t global = 0;
   for (size_t f = 0; f < files.size(); ++f) {
     outcomes[f].resize(files[f].points.size());
-    if (files[f].has_sweep) ensure_directory(root / files[f].name);
+    if (files[f].has_sweep) {
+      const fs::path dir = root / files[f].name;
+      ensure_directory(dir);
+      // An unsharded batch owns the file's folder: earlier points not of this sweep (or, without
+      // --resume, all earlier points) go before anything runs, index.csv first.
+      if (!opt.shard.active()) prepare_output_dir(dir, files[f].path, folders_of(files[f]), opt.resume);
+    }
     for (size_t i = 0; i < files[f].points.size(); ++i, ++global) {
       if (!opt.shard.owns(global)) continue;
       ++result.points;
@@ -145,7 +157,7 @@ BatchResult run_batch(const std::vector<LoadedScenario>& files, const BatchOptio
       remove_tree(point_old_dir(job.final_dir));
       if (opt.resume) {
         if (auto o =
-                read_complete_point(job.final_dir, p.folder, records[f].points[i].resolved_hash)) {
+                read_complete_point(job.final_dir, records[f].points[i])) {
           ++result.skipped;
           if (!o->ok) ++result.failed;
           outcomes[f][i] = std::move(*o);
@@ -156,11 +168,7 @@ BatchResult run_batch(const std::vector<LoadedScenario>& files, const BatchOptio
       jobs.push_back(std::move(job));
     }
   }
-  if (!opt.shard.active()) {
-    std::error_code ec;
-    for (const FileRecord& f : records) fs::remove(root / f.name / "index.csv.part", ec);
-    fs::remove(root / "report.md.part", ec);
-  } else {
+  if (opt.shard.active()) {
     const fs::path manifest = root / ("shard-" + std::to_string(opt.shard.index) + "-of-" +
                                       std::to_string(opt.shard.count) + ".json");
     json m;
@@ -197,7 +205,7 @@ BatchResult run_batch(const std::vector<LoadedScenario>& files, const BatchOptio
         if (j >= jobs.size()) break;
         const Job& job = jobs[j];
         PointOutcome o = run_job(job, files[job.file].points[job.point],
-                                 records[job.file].points[job.point].resolved_hash, run_opt);
+                                 records[job.file].points[job.point], run_opt);
         std::lock_guard<std::mutex> lock(mutex);
         finished.emplace_back(j, std::move(o));
         cv.notify_one();
@@ -254,6 +262,8 @@ BatchResult run_batch(const std::vector<LoadedScenario>& files, const BatchOptio
     flush_indexes();
     write_report(root, records, outcomes, opt.plots && !result.signal,
                  result.signal == 0 && done == jobs.size());
+    for (const LoadedScenario& f : files)
+      if (f.has_sweep) finish_output_dir(root / f.name, f.path, folders_of(f));
   }
   return result;
 }

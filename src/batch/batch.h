@@ -17,7 +17,8 @@ namespace phrisim {
 struct Shard {
   int index = 1;
   int count = 1;
-  bool active() const { return count > 1 || index != 1; }
+  bool given = false;  // --shard was given (1/1 too: it then writes a manifest for merge)
+  bool active() const { return given || count > 1 || index != 1; }
   bool owns(size_t global_point) const {
     return static_cast<int>(global_point % static_cast<size_t>(count)) + 1 == index;
   }
@@ -71,9 +72,5 @@ MergeResult merge_shards(const std::vector<std::filesystem::path>& dirs,
 // The folder of point `p` of `file` under the batch root, and its temporary sibling.
 std::filesystem::path point_dir(const std::filesystem::path& root, const LoadedScenario& file,
                                 const ScenarioPoint& p);
-std::filesystem::path point_tmp_dir(const std::filesystem::path& final_dir);
-
-// 64-bit FNV-1a of `text` as 16 hex digits (stable across builds and machines).
-std::string text_hash(const std::string& text);
 
 }  // namespace phrisim

@@ -5,6 +5,7 @@
 
 #include "batch/batch.h"
 #include "batch/records.h"
+#include "common/atomic_file.h"
 #include "common/error.h"
 #include "runner/runner.h"
 
@@ -155,7 +156,7 @@ MergeResult merge_shards(const std::vector<fs::path>& dirs, const fs::path& out,
       const ShardManifest& s = *by_index.at(owner);
       const PointRecord& p = records[f].points[i];
       const fs::path dir = record_point_dir(s.dir, records[f], p);
-      outcomes[f][i] = read_complete_point(dir, p.folder, p.resolved_hash);
+      outcomes[f][i] = read_complete_point(dir, p);
       if (!outcomes[f][i]) {
         if (++incomplete_count <= 10)
           incomplete.push_back(dir.string() + " (shard " + std::to_string(owner) + ")");
@@ -177,6 +178,7 @@ MergeResult merge_shards(const std::vector<fs::path>& dirs, const fs::path& out,
   }
 
   ensure_directory(out);
+  const DirLock lock(out);  // no batch or other merge writes into `out` meanwhile
   global = 0;
   for (size_t f = 0; f < records.size(); ++f) {
     for (size_t i = 0; i < records[f].points.size(); ++i, ++global) {

@@ -64,8 +64,9 @@ void BatchProgress::update(size_t done, size_t failed) {
     const int fill = static_cast<int>(frac * kWidth);
     std::string bar(kWidth, '.');
     std::fill(bar.begin(), bar.begin() + fill, '#');
-    std::fprintf(stderr, "\r\033[Kbatch [%s] %s", bar.c_str(), text(done, failed).c_str());
-    std::fflush(stderr);
+    const bool wrote =
+        std::fprintf(stderr, "\r\033[Kbatch [%s] %s", bar.c_str(), text(done, failed).c_str()) >= 0;
+    if (std::fflush(stderr) != 0 || !wrote) mode_ = ProgressMode::quiet;  // EPIPE: stop printing
     drawn_ = true;
     last_ = now;
     return;
@@ -75,7 +76,8 @@ void BatchProgress::update(size_t done, size_t failed) {
   if (done >= total_) return;  // finish() prints the last one
   while (next_line_at_ <= done) next_line_at_ += step();
   last_ = now;
-  std::fprintf(stderr, "batch: %s\n", text(done, failed).c_str());
+  if (std::fprintf(stderr, "batch: %s\n", text(done, failed).c_str()) < 0)
+    mode_ = ProgressMode::quiet;  // a closed pipe (EPIPE): stop printing, not working
 }
 
 void BatchProgress::finish(size_t done, size_t failed) {

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "batch/batch.h"
@@ -28,43 +29,21 @@ std::string read_text_file(const fs::path& path, bool* ok) {
   return ss.str();
 }
 
-void ensure_directory(const fs::path& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir))
-    throw RunError("cannot create output directory " + dir.string() + ": " +
-                   (ec ? ec.message() : "not a directory"));
-}
-
-fs::path point_old_dir(const fs::path& final_dir) {
-  return final_dir.parent_path() / (".old-" + final_dir.filename().string());
-}
-
-void move_into_place(const fs::path& tmp, const fs::path& final_dir) {
-  const fs::path old = point_old_dir(final_dir);
-  std::error_code ec;
-  fs::remove_all(old, ec);
-  if (fs::exists(final_dir, ec)) {
-    fs::rename(final_dir, old, ec);
-    if (ec) throw RunError("cannot move " + final_dir.string() + " aside: " + ec.message());
-  }
-  fs::rename(tmp, final_dir, ec);
-  if (ec)
-    throw RunError("cannot move " + tmp.string() + " to " + final_dir.string() + ": " +
-                   ec.message());
-  fs::remove_all(old, ec);
-}
-
 std::vector<FileRecord> file_records(const std::vector<LoadedScenario>& files) {
   std::vector<FileRecord> out;
+  std::map<std::pair<std::string, std::string>, std::string> inputs;  // (fit, engine) -> hash
   for (const LoadedScenario& f : files) {
     FileRecord r;
     r.name = f.name;
     r.has_sweep = f.has_sweep;
     r.sweep_keys = f.sweep_keys;
-    for (const ScenarioPoint& p : f.points)
-      r.points.push_back(
-          {p.folder, p.sweep_values, p.scenario.metrics.windows, text_hash(p.resolved_yaml)});
+    for (const ScenarioPoint& p : f.points) {
+      const auto key = std::make_pair(p.scenario.human.fit, p.scenario.sim.engine);
+      auto it = inputs.find(key);
+      if (it == inputs.end()) it = inputs.emplace(key, point_inputs_hash(p.scenario)).first;
+      r.points.push_back({p.folder, p.sweep_values, p.scenario.metrics.windows,
+                          text_hash(p.resolved_yaml), it->second});
+    }
     out.push_back(std::move(r));
   }
   return out;
@@ -86,6 +65,7 @@ json records_to_json(const std::vector<FileRecord>& files) {
       jp["sweep"] = sweep;
       jp["windows"] = p.windows;
       jp["hash"] = p.resolved_hash;
+      if (!p.inputs_hash.empty()) jp["inputs_hash"] = p.inputs_hash;
       points.push_back(jp);
     }
     jf["points"] = points;
@@ -109,6 +89,7 @@ std::vector<FileRecord> records_from_json(const json& j, const std::string& wher
           p.sweep_values.emplace_back(kv.at(0).get<std::string>(), kv.at(1).get<std::string>());
         p.windows = jp.at("windows").get<std::vector<double>>();
         p.resolved_hash = jp.at("hash").get<std::string>();
+        if (jp.contains("inputs_hash")) p.inputs_hash = jp.at("inputs_hash").get<std::string>();
         if (p.folder.find('/') != std::string::npos || p.folder.find("..") != std::string::npos)
           throw InputError(where + ": error: bad point folder '" + p.folder + "'");
         f.points.push_back(std::move(p));
@@ -135,20 +116,25 @@ json trim_summary(const json& summary) {
   return t;
 }
 
-std::optional<PointOutcome> read_complete_point(const fs::path& dir, const std::string& folder,
-                                                const std::string& hash) {
+std::optional<PointOutcome> read_complete_point(const fs::path& dir, const PointRecord& p) {
   bool ok = false;
   const std::string summary_text = read_text_file(dir / "summary.json", &ok);
   if (!ok) return std::nullopt;
   const std::string resolved = read_text_file(dir / "scenario.resolved.yaml", &ok);
-  if (!ok || text_hash(resolved) != hash) return std::nullopt;
+  if (!ok || text_hash(resolved) != p.resolved_hash) return std::nullopt;
   const json summary = json::parse(summary_text, nullptr, /*allow_exceptions=*/false);
   if (!summary.is_object()) return std::nullopt;
+  auto text = [&](const char* key) {
+    return summary.contains(key) && summary[key].is_string() ? summary[key].get<std::string>()
+                                                             : std::string();
+  };
+  if (text("inputs_hash") != p.inputs_hash) return std::nullopt;  // the fit or model changed
+  const std::string status = text("status");
+  if (status == "interrupted" || (status != "ok" && text("failure") == "io")) return std::nullopt;
   PointOutcome o;
-  o.folder = folder;
-  o.ok = summary.contains("status") && summary["status"] == "ok";
-  if (summary.contains("reason") && summary["reason"].is_string())
-    o.reason = summary["reason"].get<std::string>();
+  o.folder = p.folder;
+  o.ok = status == "ok";
+  o.reason = text("reason");
   o.summary = trim_summary(summary);
   return o;
 }

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "runner/output_dir.h"
 #include "runner/runner.h"
 #include "scenario/loader.h"
 
@@ -19,6 +20,7 @@ struct PointRecord {
   std::vector<std::pair<std::string, std::string>> sweep_values;
   std::vector<double> windows;
   std::string resolved_hash;  // text_hash(resolved_yaml)
+  std::string inputs_hash;    // point_inputs_hash: the fit file's and model's content
 };
 
 struct FileRecord {
@@ -39,9 +41,11 @@ std::filesystem::path record_point_dir(const std::filesystem::path& root, const 
 
 // The outcome of a complete point folder as its summary.json says (the form index.csv uses, so
 // that a resumed batch writes the same index as an uninterrupted one). nullopt when the folder
-// is not complete or its resolved scenario hash differs from `hash`.
+// is not complete, when its resolved scenario or its inputs (fit file, model) differ from `p`,
+// or when it stopped for a reason that a re-run may not meet (interrupted, or an I/O failure:
+// disk full, file limit, no video backend). A numerical failure is complete: it stays failed.
 std::optional<PointOutcome> read_complete_point(const std::filesystem::path& dir,
-                                                const std::string& folder, const std::string& hash);
+                                                const PointRecord& p);
 // Keeps only the summary fields index.csv and report.md use (bounded memory on big batches).
 nlohmann::ordered_json trim_summary(const nlohmann::ordered_json& summary);
 
@@ -56,13 +60,6 @@ void write_indexes(const std::filesystem::path& root, const std::vector<FileReco
 void write_report(const std::filesystem::path& root, const std::vector<FileRecord>& files,
                   const Outcomes& outcomes, bool plots, bool complete);
 
-// Renames the complete folder `tmp` to `final_dir`. An existing `final_dir` is first renamed
-// aside (to its `.old-` sibling, removed afterwards), never deleted in place: a kill at any
-// moment leaves either the old complete folder, no folder, or the new one under the final name.
-void move_into_place(const std::filesystem::path& tmp, const std::filesystem::path& final_dir);
-std::filesystem::path point_old_dir(const std::filesystem::path& final_dir);
-
 std::string read_text_file(const std::filesystem::path& path, bool* ok = nullptr);
-void ensure_directory(const std::filesystem::path& dir);
 
 }  // namespace phrisim

@@ -97,7 +97,7 @@ void flatten(const json& j, const std::string& prefix, json& out) {
   if (j.is_object()) {
     for (const auto& [k, v] : j.items()) {
       const std::string key = prefix.empty() ? k : prefix + "/" + k;
-      if (key == "resources" || key == "warnings") continue;
+      if (key == "resources" || key == "warnings" || key == "inputs_hash") continue;
       flatten(v, key, out);
     }
   } else if (j.is_array()) {

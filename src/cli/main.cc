@@ -1,18 +1,25 @@
 // phrisim: one binary, subcommands (interface.md). Exit codes: 0 success, 1 the run failed,
 // 2 bad usage or bad scenario.
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <csignal>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
+#include <optional>
 
 #include "batch/batch.h"
 #include "batch/regress.h"
 #include "common/error.h"
 #include "common/numfmt.h"
+#include "common/suggest.h"
 #include "human_models/ioc.h"
 #include "runner/runner.h"
 #include "runner/stop_signals.h"
@@ -26,16 +33,6 @@ constexpr int kExitRunFailed = 1;
 constexpr int kExitBadInput = 2;
 
 bool progress_wanted() { return ::isatty(2) && std::getenv("CI") == nullptr; }
-
-std::string matrix_text(const Mat& m) {
-  std::string s = "[";
-  for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    s += i ? ", [" : "[";
-    for (Eigen::Index j = 0; j < m.cols(); ++j) s += (j ? ", " : "") + fmt_double(m(i, j));
-    s += "]";
-  }
-  return s + "]";
-}
 
 int cmd_run(const std::string& file, const std::string& out, const std::vector<std::string>& sets,
             bool video) {
@@ -57,8 +54,8 @@ int cmd_run(const std::string& file, const std::string& out, const std::vector<s
   for (const auto& o : outcomes)
     if (!o.ok) {
       ++failed;
-      std::fprintf(stderr, "%s: run failed%s%s: %s\n", file.c_str(), o.folder.empty() ? "" : " at ",
-                   o.folder.c_str(), o.reason.c_str());
+      std::fprintf(stderr, "%s: error: run failed%s%s: %s\n", file.c_str(),
+                   o.folder.empty() ? "" : " at ", o.folder.c_str(), o.reason.c_str());
     }
   std::printf("%s: %zu point(s), %d failed; results in %s\n", file.c_str(), outcomes.size(), failed,
               dir.string().c_str());
@@ -79,7 +76,7 @@ int cmd_batch(const std::vector<std::string>& files, const std::string& out, int
   const BatchResult r = run_batch(loaded, opt);
   constexpr size_t kShownFailures = 20;
   for (size_t i = 0; i < std::min(r.failures.size(), kShownFailures); ++i)
-    std::fprintf(stderr, "batch: failed: %s\n", r.failures[i].c_str());
+    std::fprintf(stderr, "batch: error: point failed: %s\n", r.failures[i].c_str());
   if (r.failures.size() > kShownFailures)
     std::fprintf(stderr, "batch: ... and %zu more failures (see index.csv)\n",
                  r.failures.size() - kShownFailures);
@@ -111,42 +108,76 @@ int cmd_regress(const std::vector<std::string>& files, const std::string& golden
   return run_regress(loaded, opt);
 }
 
+// `gains` prints the controller object of summary.json: as JSON, or as one `key: value` line
+// per field (the same fields, in the same order).
+void print_controller_text(const nlohmann::ordered_json& c) {
+  for (const auto& [key, value] : c.items()) {
+    std::string text;
+    if (value.is_string()) {
+      text = value.get<std::string>();
+    } else if (value.is_number_float()) {
+      text = fmt_double(value.get<double>());
+    } else if (value.is_array()) {
+      text = "[";
+      for (size_t i = 0; i < value.size(); ++i) {
+        const auto& row = value[i];
+        text += i ? ", " : "";
+        if (!row.is_array()) {
+          text += row.is_number() ? fmt_double(row.get<double>()) : row.dump();
+          continue;
+        }
+        text += "[";
+        for (size_t j = 0; j < row.size(); ++j)
+          text += (j ? ", " : "") + (row[j].is_number() ? fmt_double(row[j].get<double>())
+                                                        : row[j].dump());
+        text += "]";
+      }
+      text += "]";
+    } else {
+      text = value.dump();
+    }
+    std::printf("%s: %s\n", key.c_str(), text.c_str());
+  }
+}
+
 int cmd_gains(const std::string& file, const std::vector<std::string>& sets, bool as_json) {
   const LoadedScenario sc = load_scenario(file, sets);
-  nlohmann::json all = nlohmann::json::array();
+  nlohmann::ordered_json all = nlohmann::ordered_json::array();
   for (const ScenarioPoint& p : sc.points) {
     const Game game = scenario_game(p.scenario);
-    const ControllerGains g = solve_scenario_gains(p.scenario, game);
+    const nlohmann::ordered_json c = controller_json(solve_scenario_gains(p.scenario, game));
     if (as_json) {
       if (!sc.has_sweep) {
-        std::cout << controller_json(g).dump(2) << "\n";
+        std::cout << c.dump(2) << "\n";
         return 0;
       }
-      nlohmann::json item;
-      item["folder"] = p.folder;
-      item["controller"] = controller_json(g);
-      all.push_back(item);
+      all.push_back({{"folder", p.folder}, {"controller", c}});
       continue;
     }
     if (sc.has_sweep) std::printf("[%s]\n", p.folder.c_str());
-    std::printf("type: %s\nalpha: %s\nK_h: %s\nK_r: %s\n", to_string(g.type),
-                fmt_double(g.alpha).c_str(), matrix_text(g.K_h).c_str(),
-                matrix_text(g.K_r).c_str());
-    if (g.type == ControllerType::cgt)
-      std::printf("z_ref: %s\n", matrix_text(g.z_ref.transpose()).c_str());
-    std::printf("residual: %s\n", fmt_double(g.residual).c_str());
+    print_controller_text(c);
   }
   if (as_json) std::cout << all.dump(2) << "\n";
   return 0;
 }
 
+// Checks every file, as linters do: each bad one is reported, exit 2 if any was.
 int cmd_validate(const std::vector<std::string>& files) {
+  size_t bad = 0;
   for (const auto& f : files) {
-    const LoadedScenario sc = load_scenario(f);
-    std::printf("%s: ok (%zu point%s)\n", f.c_str(), sc.points.size(),
-                sc.points.size() == 1 ? "" : "s");
+    try {
+      const LoadedScenario sc = load_scenario(f);
+      std::printf("%s: ok (%zu point%s)\n", f.c_str(), sc.points.size(),
+                  sc.points.size() == 1 ? "" : "s");
+    } catch (const InputError& e) {
+      ++bad;
+      std::fprintf(stderr, "%s\n", e.what());
+    }
   }
-  return 0;
+  if (bad && files.size() > 1)
+    std::fprintf(stderr, "validate: error: %zu of %zu file(s) are not valid scenarios\n", bad,
+                 files.size());
+  return bad ? kExitBadInput : 0;
 }
 
 int cmd_ioc(const std::string& csv, const std::string& scenario, const std::string& out) {
@@ -165,25 +196,82 @@ int cmd_ioc(const std::string& csv, const std::string& scenario, const std::stri
   return 0;
 }
 
+bool has_mp4_extension(const fs::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext == ".mp4";
+}
+
 int cmd_render(const std::string& file, const std::string& out,
-               const std::vector<std::string>& sets, double snapshot_t,
+               const std::vector<std::string>& sets, const std::optional<double>& snapshot_t,
                const std::string& snapshot_png) {
+  if (!has_mp4_extension(out))
+    throw InputError("render -o " + out +
+                     ": error: the video is H.264 in MP4 (expected a file name ending in .mp4)");
+  if (!snapshot_png.empty() && !snapshot_t)
+    throw InputError("render --snapshot-file: error: needs --snapshot T (the time in s of the "
+                     "frame to save)");
   const LoadedScenario sc = load_scenario(file, sets);
   if (sc.points.size() != 1)
     throw InputError(file + ": error: render takes one point, the file's sweep has " +
                      std::to_string(sc.points.size()) + " (pin it with --set sweep={})");
+  const double duration = sc.points[0].scenario.sim.duration;
+  if (snapshot_t && !(std::isfinite(*snapshot_t) && *snapshot_t >= 0 && *snapshot_t <= duration))
+    throw InputError("render --snapshot: error: time " + fmt_double(*snapshot_t) +
+                     " s is outside the run (expected 0 <= T <= sim.duration = " +
+                     fmt_double(duration) + " s)");
   std::string png = snapshot_png;
-  if (png.empty() && snapshot_t >= 0) png = fs::path(out).replace_extension(".png").string();
-  render_point(sc.points[0], out, snapshot_t, png, RunOptions{});
+  if (png.empty() && snapshot_t) png = fs::path(out).replace_extension(".png").string();
+  if (!png.empty() && fs::path(png).lexically_normal() == fs::path(out).lexically_normal())
+    throw InputError("render --snapshot-file: error: the PNG must not be the video file " + out);
+  StopSignals signals;  // SIGINT/SIGTERM: the frame loop stops, no video is written
+  RunOptions opt;
+  opt.stop = &signals.flag();
+  try {
+    render_point(sc.points[0], out, snapshot_t.value_or(-1), png, opt);
+  } catch (const RunError&) {
+    if (const int sig = signals.signal()) {
+      std::fprintf(stderr, "%s: stopped by %s; no video written\n", file.c_str(), signal_name(sig));
+      return 128 + sig;
+    }
+    throw;
+  }
   std::printf("%s: video written to %s%s%s\n", file.c_str(), out.c_str(),
               png.empty() ? "" : ", snapshot to ", png.c_str());
   return 0;
 }
 
+// Without -o the scene goes to standard output (for a pipe or a redirection).
 int cmd_model_export(const std::string& out) {
+  if (out.empty()) {
+    const std::string text = ur5_scene_text();
+    std::fwrite(text.data(), 1, text.size(), stdout);
+    return 0;
+  }
   export_scene(out);
   std::printf("UR5 scene written to %s\n", out.c_str());
   return 0;
+}
+
+// A usage error in the house style: "phrisim: error: WHAT", with a did-you-mean for a
+// misspelt command, and where to read more.
+int usage_error(const CLI::App& app, int argc, char** argv, const CLI::ParseError& e) {
+  std::vector<std::string> commands;
+  for (const CLI::App* sub : app.get_subcommands({})) commands.push_back(sub->get_name());
+  const std::string first = argc > 1 ? argv[1] : "";
+  const bool known = std::find(commands.begin(), commands.end(), first) != commands.end();
+  if (!first.empty() && first[0] != '-' && !known) {
+    const std::string guess = closest_name(first, commands);
+    std::fprintf(stderr, "phrisim: error: unknown command '%s'%s (commands: ", first.c_str(),
+                 guess.empty() ? "" : (" (did you mean '" + guess + "'?)").c_str());
+    for (size_t i = 0; i < commands.size(); ++i)
+      std::fprintf(stderr, "%s%s", i ? ", " : "", commands[i].c_str());
+    std::fprintf(stderr, "; see phrisim --help)\n");
+    return kExitBadInput;
+  }
+  std::fprintf(stderr, "phrisim%s%s: error: %s (see phrisim %s--help)\n", known ? " " : "",
+               known ? first.c_str() : "", e.what(), known ? (first + " ").c_str() : "");
+  return kExitBadInput;
 }
 
 int dispatch(int argc, char** argv) {
@@ -243,7 +331,7 @@ int dispatch(int argc, char** argv) {
       ->required();
   ioc->add_option("-o,--output", out, "fit file (default: standard output)");
 
-  double snapshot_t = -1;
+  std::optional<double> snapshot_t;
   std::string snapshot_png;
   auto* render = app.add_subcommand("render", "simulate and write a video");
   render->add_option("scenario", file, "scenario file")->required();
@@ -252,17 +340,22 @@ int dispatch(int argc, char** argv) {
   render->add_option("--snapshot", snapshot_t, "also write a PNG of the frame at time T (s)");
   render->add_option("--snapshot-file", snapshot_png, "where the PNG goes (default VIDEO.png)");
 
-  std::string model_out = "scene.xml";
+  std::string model_out;
   auto* model = app.add_subcommand("model", "the UR5 model");
   model->require_subcommand(1);
   auto* model_export = model->add_subcommand("export", "write the UR5 scene as MJCF");
-  model_export->add_option("-o,--output", model_out, "output file (default scene.xml)");
+  model_export->add_option("-o,--output", model_out, "output file (default: standard output)");
 
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : kExitBadInput;
+    return usage_error(app, argc, argv, e);
   }
   if (run->parsed()) return cmd_run(file, out, sets, video);
   if (batch->parsed()) return cmd_batch(files, out, jobs, resume, shard, !no_plots);
@@ -279,21 +372,51 @@ int dispatch(int argc, char** argv) {
 }  // namespace
 }  // namespace phrisim
 
+namespace {
+// A standard stream that the caller closed (`>&-`) gets /dev/null opened read-only in its slot:
+// no file phrisim opens can take descriptor 1 and receive the program's output, and a write to
+// it fails (EBADF), which the check at exit reports.
+void guard_standard_descriptors() {
+  for (int fd = 0; fd <= 2; ++fd)
+    if (::fcntl(fd, F_GETFD) == -1 && errno == EBADF) {
+      const int n = ::open("/dev/null", O_RDONLY);
+      if (n >= 0 && n != fd) {
+        ::dup2(n, fd);
+        ::close(n);
+      }
+    }
+}
+
+// Every write is checked, standard output included (a full disk, a closed pipe).
+int check_stdout(int code) {
+  errno = 0;
+  std::cout.flush();
+  const bool failed = std::fflush(stdout) != 0 || std::ferror(stdout) || !std::cout;
+  if (!failed) return code;
+  std::fprintf(stderr, "phrisim: error: cannot write to standard output: %s\n",
+               std::strerror(errno ? errno : EIO));
+  return code ? code : 1;
+}
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace phrisim;
+  guard_standard_descriptors();
   // Past a file-size limit (ulimit -f) a write must fail with EFBIG, reported with the path,
-  // instead of SIGXFSZ killing the process and leaving half-written files.
+  // instead of SIGXFSZ killing the process and leaving half-written files. A closed pipe on
+  // stdout or stderr (`phrisim batch ... | head -1`) is EPIPE on that write, not the end of a
+  // batch half-way.
   std::signal(SIGXFSZ, SIG_IGN);
+  std::signal(SIGPIPE, SIG_IGN);
+  int code = 0;
   try {
-    return dispatch(argc, argv);
+    code = dispatch(argc, argv);
   } catch (const InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());
-    return kExitBadInput;
-  } catch (const RunError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return kExitRunFailed;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return kExitRunFailed;
+    code = kExitBadInput;
+  } catch (const std::exception& e) {  // RunError and anything else: the run failed
+    std::fprintf(stderr, "phrisim: error: %s\n", e.what());
+    code = kExitRunFailed;
   }
+  return check_stdout(code);
 }

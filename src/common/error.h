@@ -30,4 +30,12 @@ class RunError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A run that failed for a reason outside its numbers: an output that could not be written (disk
+// full, file-size limit, a refused target) or a missing backend. Also exit 1, but `batch
+// --resume` redoes such a point, while a numerical failure stays failed.
+class IoError : public RunError {
+ public:
+  using RunError::RunError;
+};
+
 }  // namespace phrisim

@@ -8,9 +8,12 @@ extern "C" {
 #include <libswscale/swscale.h>
 }
 
-#include <cmath>
-#include <fstream>
+#include <unistd.h>
 
+#include <cerrno>
+#include <cmath>
+
+#include "common/atomic_file.h"
 #include "common/error.h"
 
 namespace phrisim {
@@ -35,13 +38,46 @@ struct PacketDeleter {
 struct SwsDeleter {
   void operator()(SwsContext* s) const { sws_freeContext(s); }
 };
-// The output context and its file: closed (and freed) together.
+// The output context and its AVIO on our own file descriptor: freed together (the descriptor
+// belongs to the AtomicFile).
 struct FormatCtxDeleter {
   void operator()(AVFormatContext* f) const {
-    if (f->pb && !(f->oformat->flags & AVFMT_NOFILE)) avio_closep(&f->pb);
+    if (f->pb) {
+      av_freep(&f->pb->buffer);
+      avio_context_free(&f->pb);
+    }
     avformat_free_context(f);
   }
 };
+
+// AVIO callbacks on the AtomicFile's descriptor: libavformat never opens the output by name, so
+// it can neither follow a symlink nor replace a device node (the faststart pass only reads the
+// temporary back).
+int fd_write(void* opaque, uint8_t* buf, int size) {
+  const int fd = *static_cast<int*>(opaque);
+  int done = 0;
+  while (done < size) {
+    const ssize_t n = ::write(fd, buf + done, static_cast<size_t>(size - done));
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return AVERROR(errno);
+    }
+    done += static_cast<int>(n);
+  }
+  return size;
+}
+
+int64_t fd_seek(void* opaque, int64_t offset, int whence) {
+  const int fd = *static_cast<int*>(opaque);
+  if (whence & AVSEEK_SIZE) {
+    const off_t here = ::lseek(fd, 0, SEEK_CUR);
+    const off_t end = ::lseek(fd, 0, SEEK_END);
+    ::lseek(fd, here, SEEK_SET);
+    return end < 0 ? AVERROR(errno) : end;
+  }
+  const off_t r = ::lseek(fd, offset, whence & ~AVSEEK_FORCE);
+  return r < 0 ? AVERROR(errno) : r;
+}
 using CodecCtx = std::unique_ptr<AVCodecContext, CodecCtxDeleter>;
 using Frame = std::unique_ptr<AVFrame, FrameDeleter>;
 using Packet = std::unique_ptr<AVPacket, PacketDeleter>;
@@ -63,6 +99,8 @@ const AVCodec* find_video_encoder() {
 struct Mp4Encoder::Impl {
   std::filesystem::path path;
   EncoderSettings settings;
+  AtomicFile file;  // the MP4 under construction; renamed onto `path` by finish()
+  int fd = -1;      // file.fd(), the AVIO callbacks' opaque
   std::unique_ptr<AVFormatContext, FormatCtxDeleter> fmt;
   CodecCtx enc;
   AVStream* stream = nullptr;  // owned by fmt
@@ -73,7 +111,20 @@ struct Mp4Encoder::Impl {
   int64_t next_pts = 0;
   bool finished = false;
 
-  Impl(const std::filesystem::path& p, const EncoderSettings& s) : path(p), settings(s) {
+  Impl(const std::filesystem::path& p, const EncoderSettings& s)
+      : path(p), settings(s), file((check_settings(s), p)), fd(file.fd()) {
+    // libav's default level prints x264's statistics on every run; keep a caller's choice.
+    if (av_log_get_level() == AV_LOG_INFO) av_log_set_level(AV_LOG_ERROR);
+    AVFormatContext* f = nullptr;
+    check(avformat_alloc_output_context2(&f, nullptr, "mp4", file.temp_path().c_str()),
+          "cannot make an MP4 muxer for " + path.string());
+    fmt.reset(f);
+    open_encoder(s);
+    open_output();
+    make_frames(s);
+  }
+
+  static void check_settings(const EncoderSettings& s) {
     if (s.width <= 0 || s.height <= 0 || s.width % 2 || s.height % 2) {
       throw InputError("video.width/height: error: size " + std::to_string(s.width) + "x" +
                        std::to_string(s.height) + " must be positive and even (yuv420p)");
@@ -81,13 +132,9 @@ struct Mp4Encoder::Impl {
     if (!(std::isfinite(s.fps) && s.fps > 0)) {
       throw InputError("video.fps: error: must be a positive number");
     }
-    // libav's default level prints x264's statistics on every run; keep a caller's choice.
-    if (av_log_get_level() == AV_LOG_INFO) av_log_set_level(AV_LOG_ERROR);
-    AVFormatContext* f = nullptr;
-    check(avformat_alloc_output_context2(&f, nullptr, "mp4", path.c_str()),
-          "cannot make an MP4 muxer for " + path.string());
-    fmt.reset(f);
+  }
 
+  void open_encoder(const EncoderSettings& s) {
     const AVCodec* codec =
         s.codec.empty() ? find_video_encoder() : avcodec_find_encoder_by_name(s.codec.c_str());
     if (!codec) {
@@ -125,14 +172,26 @@ struct Mp4Encoder::Impl {
     stream->avg_frame_rate = rate;
     check(avcodec_parameters_from_context(stream->codecpar, enc.get()),
           "avcodec_parameters_from_context");
+  }
 
-    check(avio_open(&fmt->pb, path.c_str(), AVIO_FLAG_WRITE), "cannot write " + path.string());
+  void open_output() {
+    constexpr int kBufferBytes = 1 << 16;
+    auto* buffer = static_cast<unsigned char*>(av_malloc(kBufferBytes));
+    if (!buffer) throw RunError("video: out of memory");
+    fmt->pb = avio_alloc_context(buffer, kBufferBytes, 1, &fd, nullptr, fd_write, fd_seek);
+    if (!fmt->pb) {
+      av_free(buffer);
+      throw RunError("video: out of memory");
+    }
+    fmt->flags |= AVFMT_FLAG_CUSTOM_IO;
     AVDictionary* opts = nullptr;
     av_dict_set(&opts, "movflags", "+faststart", 0);  // index first: plays while downloading
     const int ret = avformat_write_header(fmt.get(), &opts);
     av_dict_free(&opts);
     check(ret, "cannot write the MP4 header of " + path.string());
+  }
 
+  void make_frames(const EncoderSettings& s) {
     frame.reset(av_frame_alloc());
     packet.reset(av_packet_alloc());
     if (!frame || !packet) throw RunError("video: out of memory");
@@ -175,7 +234,9 @@ struct Mp4Encoder::Impl {
     check(avcodec_send_frame(enc.get(), nullptr), "flushing " + codec_name);
     drain();
     check(av_write_trailer(fmt.get()), "writing the MP4 index of " + path.string());
-    check(avio_closep(&fmt->pb), "closing " + path.string());
+    avio_flush(fmt->pb);
+    check(fmt->pb->error, "writing " + path.string());
+    file.commit();  // closes, checks the target once more and renames the temporary onto it
   }
 };
 
@@ -208,29 +269,17 @@ void write_png(const std::filesystem::path& path, const uint8_t* rgb, int width,
   frame->pts = 0;
   check(avcodec_send_frame(ctx.get(), frame.get()), "snapshot: PNG encoding");
   check(avcodec_send_frame(ctx.get(), nullptr), "snapshot: PNG encoding");
-  // Written beside its name and renamed when complete: no half-written PNG under the name.
-  std::filesystem::path tmp = path;
-  tmp += ".partial";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw RunError("snapshot: cannot write " + path.string());
-    for (;;) {
-      const int ret = avcodec_receive_packet(ctx.get(), packet.get());
-      if (ret == AVERROR(EAGAIN) || ret == AVERROR_EOF) break;
-      check(ret, "snapshot: PNG encoding");
-      out.write(reinterpret_cast<const char*>(packet->data), packet->size);
-      av_packet_unref(packet.get());
-    }
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw RunError("snapshot: cannot write " + path.string());
-    }
+  // Through an AtomicFile: no half-written PNG under the name, no symlink followed.
+  AtomicFile out(path);
+  for (;;) {
+    const int ret = avcodec_receive_packet(ctx.get(), packet.get());
+    if (ret == AVERROR(EAGAIN) || ret == AVERROR_EOF) break;
+    check(ret, "snapshot: PNG encoding");
+    out.write(std::string_view(reinterpret_cast<const char*>(packet->data),
+                               static_cast<size_t>(packet->size)));
+    av_packet_unref(packet.get());
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw RunError("snapshot: cannot write " + path.string() + ": " + ec.message());
+  out.commit();
 }
 
 }  // namespace phrisim

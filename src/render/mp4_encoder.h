@@ -18,15 +18,16 @@ struct EncoderSettings {
 
 class Mp4Encoder {
  public:
-  // Opens `path` for writing. Throws RunError naming the path or the codec on failure.
+  // Opens a private temporary beside `path` (AtomicFile: a symlink or device under `path` is
+  // refused). Throws RunError naming the path or the codec on failure.
   Mp4Encoder(const std::filesystem::path& path, const EncoderSettings& settings);
-  ~Mp4Encoder();  // without finish(): frees everything, the file is left incomplete
+  ~Mp4Encoder();  // without finish(): frees everything, removes the temporary
   Mp4Encoder(const Mp4Encoder&) = delete;
   Mp4Encoder& operator=(const Mp4Encoder&) = delete;
 
   // Encodes one upright RGB24 frame (width x height x 3, rows top to bottom) as the next frame.
   void encode(const uint8_t* rgb);
-  // Flushes the encoder, writes the trailer and closes the file.
+  // Flushes the encoder, writes the trailer and renames the complete file onto `path`.
   void finish();
 
   const std::string& codec_name() const;  // "libx264", "mpeg4", ...

@@ -127,12 +127,6 @@ class FrameQueue {
   bool closed_ = false;
 };
 
-std::filesystem::path partial_path(const std::filesystem::path& p) {
-  std::filesystem::path t = p;
-  t += ".partial";
-  return t;
-}
-
 }  // namespace
 
 std::vector<double> VideoRecorder::frame_times(double duration, double fps) {
@@ -145,7 +139,7 @@ struct VideoRecorder::Impl {
   VideoSpec spec;
   double duration;
   int64_t total_frames;
-  std::filesystem::path out, tmp;
+  std::filesystem::path out;
   SceneRenderer renderer;
   std::unique_ptr<Mp4Encoder> encoder;
   std::string codec;
@@ -175,13 +169,10 @@ struct VideoRecorder::Impl {
       scratch.resize(bytes);
       return;
     }
-    tmp = partial_path(out);
     try {
       encoder = std::make_unique<Mp4Encoder>(
-          tmp, EncoderSettings{spec.width, spec.height, spec.fps, spec.quality, {}});
+          out, EncoderSettings{spec.width, spec.height, spec.fps, spec.quality, {}});
     } catch (const RunError& e) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
       throw RunError("video: cannot write " + out.string() + " (" + e.what() + ")");
     }
     codec = encoder->codec_name();
@@ -192,9 +183,7 @@ struct VideoRecorder::Impl {
   ~Impl() {
     if (!finished) {
       stop_worker();
-      encoder.reset();
-      std::error_code ec;
-      if (!tmp.empty()) std::filesystem::remove(tmp, ec);
+      encoder.reset();  // removes its temporary
     }
   }
 
@@ -248,10 +237,7 @@ struct VideoRecorder::Impl {
     stop_worker();
     rethrow_encoder_error();
     if (encoder) {
-      encoder->finish();
-      std::error_code ec;
-      std::filesystem::rename(tmp, out, ec);
-      if (ec) throw RunError("video: cannot write " + out.string() + ": " + ec.message());
+      encoder->finish();  // renames the complete MP4 onto `out`
     }
     finished = true;
     progress.finish(added);

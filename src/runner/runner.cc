@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <memory>
 
 #include "common/error.h"
@@ -11,6 +12,7 @@
 #include "controllers/arbitration.h"
 #include "human_models/human.h"
 #include "render/video_recorder.h"
+#include "runner/output_dir.h"
 #include "sim/linear_engine.h"
 #include "sim/loop.h"
 #include "sim/mujoco/mujoco_engine.h"
@@ -23,6 +25,39 @@
 namespace phrisim {
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
+
+std::string text_hash(const std::string& text) {
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+namespace {
+// The bytes of an input file, or a marker of why there are none (a missing fit file then
+// hashes differently from any content, and the run itself reports the problem).
+std::string input_file_bytes(const fs::path& path) {
+  constexpr std::uintmax_t kMaxInputBytes = 64u << 20;
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec || size > kMaxInputBytes) return "<unreadable>";
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes(static_cast<size_t>(size), '\0');
+  if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()))) return "<unreadable>";
+  return bytes;
+}
+}  // namespace
+
+std::string point_inputs_hash(const Scenario& sc) {
+  std::string inputs;
+  if (!sc.human.fit.empty()) inputs += "fit\n" + input_file_bytes(sc.human.fit) + "\n";
+  if (sc.sim.engine == "mujoco") inputs += "model\n" + input_file_bytes(ur5_scene_path()) + "\n";
+  return inputs.empty() ? std::string() : text_hash(inputs);
+}
 
 Game scenario_game(const Scenario& sc) {
   try {
@@ -83,23 +118,6 @@ json controller_json(const ControllerGains& g) {
   return c;
 }
 
-void write_file_atomic(const fs::path& path, const std::string& text) {
-  const fs::path part = path.string() + ".part";
-  std::FILE* f = std::fopen(part.c_str(), "wb");
-  if (!f) throw RunError("cannot write " + path.string() + ": " + std::strerror(errno));
-  const bool wrote = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  const bool flushed = std::fflush(f) == 0;
-  const bool closed = std::fclose(f) == 0;
-  std::error_code ec;
-  if (!wrote || !flushed || !closed) {
-    const std::string why = std::strerror(errno);
-    fs::remove(part, ec);
-    throw RunError("cannot write " + path.string() + ": " + why);
-  }
-  fs::rename(part, path, ec);
-  if (ec) throw RunError("cannot write " + path.string() + ": " + ec.message());
-}
-
 namespace {
 
 std::unique_ptr<Engine> make_engine(const Scenario& sc, const RunOptions& opt) {
@@ -121,14 +139,6 @@ json costs_json(const RunMetrics& m) {
   for (const WindowMetrics& w : m.windows)
     costs[fmt_double(w.T)] = {{"J_h", w.J_h}, {"J_r", w.J_r}, {"E_u", w.E_u}};
   return costs;
-}
-
-void ensure_dir(const fs::path& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir))
-    throw RunError("cannot create output directory " + dir.string() + ": " +
-                   (ec ? ec.message() : "not a directory"));
 }
 
 }  // namespace
@@ -164,6 +174,19 @@ struct Simulation {
   }
 };
 
+// Runs `f`, turning a RunError into an IoError: the video's failures (no OSMesa, a full disk)
+// are not the run's numbers.
+template <class F>
+auto as_io_failure(F&& f) {
+  try {
+    return f();
+  } catch (const IoError&) {
+    throw;
+  } catch (const RunError& e) {
+    throw IoError(e.what());
+  }
+}
+
 Vec shared_reference(const ControllerGains& g) {
   return g.type == ControllerType::cgt ? g.z_ref : Vec();
 }
@@ -173,7 +196,7 @@ Vec shared_reference(const ControllerGains& g) {
 PointOutcome run_point(const ScenarioPoint& point, const fs::path& dir, const RunOptions& opt) {
   const Scenario& sc = point.scenario;
   const auto wall_start = std::chrono::steady_clock::now();
-  ensure_dir(dir);
+  ensure_directory(dir);
   // A point is complete when summary.json exists: remove an old one before anything else.
   std::error_code ec;
   fs::remove(dir / "summary.json", ec);
@@ -185,6 +208,7 @@ PointOutcome run_point(const ScenarioPoint& point, const fs::path& dir, const Ru
   json summary;
   summary["name"] = sc.name;
   summary["status"] = "failed";
+  if (const std::string h = point_inputs_hash(sc); !h.empty()) summary["inputs_hash"] = h;
   if (!point.sweep_values.empty()) {
     json p = json::object();
     for (const auto& [key, value] : point.sweep_values) p[key] = sweep_value_json(value);
@@ -214,23 +238,30 @@ PointOutcome run_point(const ScenarioPoint& point, const fs::path& dir, const Ru
         stop = opt.stop->load();
     };
     if (opt.video || sc.video.enabled) {
-      video = std::make_unique<VideoRecorder>(sc.video, sc, dir / "video.mp4",
-                                              shared_reference(sim.robot));
+      video = as_io_failure([&] {
+        return std::make_unique<VideoRecorder>(sc.video, sc, dir / "video.mp4",
+                                               shared_reference(sim.robot));
+      });
       out.frame_times = VideoRecorder::frame_times(sc.sim.duration, sc.video.fps);
-      out.on_frame = [&](const Sample& s) { video->add_frame(s); };
+      out.on_frame = [&](const Sample& s) {
+        video->add_frame(s);
+        if (opt.stop && opt.stop->load(std::memory_order_relaxed) != 0) stop = opt.stop->load();
+      };
     }
     const LoopResult r = sim.run(sc, out);
     t_reached = r.t_end;
     traj.close();
-    if (video) video->finish();
+    if (video) as_io_failure([&] { video->finish(); });
     summary["status"] = r.ok ? "ok" : r.interrupted ? "interrupted" : "failed";
     if (!r.ok) summary["reason"] = r.reason;
     summary["solution"] = sim.closed_form ? "closed_form" : "stepped";
-    summary["costs"] = costs_json(r.metrics);
-    summary["E_u"] = r.metrics.E_u;
-    summary["settling_time"] = r.metrics.settling_time;
-    summary["overshoot_pct"] = r.metrics.overshoot_pct;
-    summary["final_state"] = vector_json(r.metrics.final_state);
+    if (r.ok) {  // the metrics of a run that stopped early would describe a different run
+      summary["costs"] = costs_json(r.metrics);
+      summary["E_u"] = r.metrics.E_u;
+      summary["settling_time"] = r.metrics.settling_time;
+      summary["overshoot_pct"] = r.metrics.overshoot_pct;
+      summary["final_state"] = vector_json(r.metrics.final_state);
+    }
     summary["t_end"] = r.t_end;
     if (uses_arbitration(sc)) {
       json sw = json::array();
@@ -244,9 +275,13 @@ PointOutcome run_point(const ScenarioPoint& point, const fs::path& dir, const Ru
     outcome.ok = r.ok;
     outcome.interrupted = r.interrupted;
     outcome.reason = r.reason;
-  } catch (const RunError& e) {
+  } catch (const InputError&) {
+    throw;  // a bad scenario, not a failed point
+  } catch (const std::exception& e) {  // RunError, and any numerical routine's own exception
     summary["status"] = "failed";
     summary["reason"] = e.what();
+    // An I/O failure (disk full, file limit, no video backend) is redone by batch --resume.
+    summary["failure"] = dynamic_cast<const IoError*>(&e) ? "io" : "run";
     if (t_reached >= 0) summary["t_end"] = t_reached;  // how far the run got (a write failure)
     outcome.ok = false;
     outcome.reason = e.what();
@@ -256,7 +291,8 @@ PointOutcome run_point(const ScenarioPoint& point, const fs::path& dir, const Ru
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   summary["resources"] = {{"peak_rss_mb", peak_rss_mb()}, {"wall_s", wall}};
   outcome.summary = summary;
-  write_file_atomic(dir / "summary.json", summary.dump(2) + "\n");
+  write_file_atomic(dir / "summary.json",
+                    summary.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
   return outcome;
 }
 
@@ -267,9 +303,11 @@ void render_point(const ScenarioPoint& point, const fs::path& mp4, double snapsh
   VideoRecorder video(sc.video, sc, mp4, shared_reference(sim.robot));
   if (!png.empty()) video.set_snapshot(snapshot_t, png);
   LoopOutputs out;
+  out.stop = opt.stop;  // SIGINT/SIGTERM: the frame loop stops, the video is not written
   out.frame_times = VideoRecorder::frame_times(sc.sim.duration, sc.video.fps);
   out.on_frame = [&](const Sample& s) { video.add_frame(s); };
   const LoopResult r = sim.run(sc, out);
+  if (r.interrupted) throw RunError("interrupted: no video written (" + r.reason + ")");
   if (!r.ok) throw RunError("the run stopped early: " + r.reason);
   video.finish();
 }
@@ -320,19 +358,32 @@ std::vector<PointOutcome> run_scenario(const LoadedScenario& file, const fs::pat
   RunOptions opt = options;
   for (const ScenarioPoint& p : file.points)
     if (p.scenario.sim.engine == "mujoco" && !opt.ur5) opt.ur5 = load_ur5_scene();
+  std::vector<std::string> folders;
+  if (file.has_sweep)
+    for (const ScenarioPoint& p : file.points) folders.push_back(p.folder);
+  ensure_directory(dir);
+  const DirLock lock(dir);  // a second process on this folder fails instead of mixing files
+  prepare_output_dir(dir, file.path, folders, /*keep_listed=*/false);
   std::vector<PointOutcome> outcomes;
-  ensure_dir(dir);
   for (size_t i = 0; i < file.points.size(); ++i) {
     if (opt.stop && opt.stop->load() != 0) break;  // a signal: start no further point
     const ScenarioPoint& p = file.points[i];
-    const fs::path pdir = file.has_sweep ? dir / p.folder : dir;
-    outcomes.push_back(run_point(p, pdir, opt));
+    if (file.has_sweep) {  // written aside and renamed into place when complete
+      const fs::path final_dir = dir / p.folder, tmp = point_tmp_dir(final_dir);
+      std::error_code ec;
+      fs::remove_all(tmp, ec);
+      outcomes.push_back(run_point(p, tmp, opt));
+      move_into_place(tmp, final_dir);
+    } else {
+      outcomes.push_back(run_point(p, dir, opt));
+    }
     if (opt.progress)
       std::fprintf(stderr, "[%zu/%zu] %s%s\n", i + 1, file.points.size(),
                    p.folder.empty() ? file.name.c_str() : p.folder.c_str(),
                    outcomes.back().ok ? "" : (": failed: " + outcomes.back().reason).c_str());
   }
   if (file.has_sweep) write_index(file, outcomes, dir / "index.csv");
+  finish_output_dir(dir, file.path, folders);
   return outcomes;
 }
 

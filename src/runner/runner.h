@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/atomic_file.h"  // write_file_atomic, for the callers of run_point
 #include "controllers/controllers.h"
 #include "scenario/loader.h"
 
@@ -41,6 +42,14 @@ ControllerGains solve_scenario_gains(const Scenario& sc, const Game& game);
 // The "controller" object of summary.json (also what `gains --json` prints).
 nlohmann::ordered_json controller_json(const ControllerGains& g);
 
+// 64-bit FNV-1a of `text` as 16 hex digits (stable across builds and machines).
+std::string text_hash(const std::string& text);
+
+// What determines a point besides its resolved scenario text: the content of its IOC fit file
+// and, on the UR5, of the model. A hash of them ("" when the point reads no such file), written
+// to summary.json as `inputs_hash` so that `batch --resume` redoes a point whose inputs changed.
+std::string point_inputs_hash(const Scenario& sc);
+
 // Runs one point into `dir` (created if needed). Never throws for run failures: they become
 // ok = false with the reason and status "failed" in summary.json. Throws RunError only when the
 // output itself cannot be written.
@@ -60,8 +69,5 @@ std::vector<PointOutcome> run_scenario(const LoadedScenario& file, const std::fi
 // index.csv: one row per point with its folder, sweep keys, status and the summary's scalars.
 void write_index(const LoadedScenario& file, const std::vector<PointOutcome>& outcomes,
                  const std::filesystem::path& path);
-
-// Writes `text` to `path` atomically (PATH.part then rename); throws RunError naming the path.
-void write_file_atomic(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace phrisim

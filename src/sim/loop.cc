@@ -262,6 +262,7 @@ LoopResult run_closed_form(const Scenario& sc, const Game& game, const Controlle
     while (i + 1 < segs.size() && segs[i + 1].t0 <= t) ++i;
     fill(t, expm(segs[i].Fv, t - segs[i].t0) * segs[i].v0, segs[i]);
     out.on_frame(s);
+    if (result.ok && stop_requested(out, t, result)) break;  // a long video stops promptly too
   }
   std::vector<AffineSegment> cost_segs;
   for (const Segment& sg : segs)

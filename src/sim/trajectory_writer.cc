@@ -16,7 +16,7 @@ void add_group(std::vector<std::string>& h, const char* prefix, int n) {
 }  // namespace
 
 TrajectoryWriter::TrajectoryWriter(const fs::path& path, const TrajectoryColumns& cols)
-    : path_(path), part_(path.string() + ".part"), cols_(cols) {
+    : path_(path), cols_(cols), out_(path) {
   const int n = cols.dof;
   header_ = {"t"};
   add_group(header_, "x_", n);
@@ -38,8 +38,8 @@ TrajectoryWriter::TrajectoryWriter(const fs::path& path, const TrajectoryColumns
     extra_index_.push_back(static_cast<int>(i));
   }
   width_ = header_.size();
-  file_ = std::fopen(part_.c_str(), "wb");
-  if (!file_) throw RunError("cannot write " + part_.string() + ": " + std::strerror(errno));
+  file_ = out_.stream();
+  if (!file_) throw IoError("cannot write " + path_.string() + ": " + std::strerror(errno));
   std::string head;
   for (size_t i = 0; i < header_.size(); ++i) {
     if (i) head += ',';
@@ -56,11 +56,7 @@ TrajectoryWriter::TrajectoryWriter(const fs::path& path, const TrajectoryColumns
 
 TrajectoryWriter::~TrajectoryWriter() {
   stop_writer();
-  if (file_) {
-    std::fclose(file_);
-    std::error_code ec;
-    fs::remove(part_, ec);
-  }
+  out_.discard();  // a no-op after close()
 }
 
 void TrajectoryWriter::write(const Sample& s) {
@@ -132,22 +128,9 @@ void TrajectoryWriter::stop_writer() {
 void TrajectoryWriter::close() {
   hand_over_block();
   stop_writer();
-  errno = 0;
-  const bool flush_failed = std::fflush(file_) != 0;
-  const int flush_errno = flush_failed ? errno : 0;
-  errno = 0;
-  const bool close_failed = std::fclose(file_) != 0;
-  const int close_errno = close_failed ? errno : 0;
   file_ = nullptr;
-  std::error_code ec;
-  if (failed_ || flush_failed || close_failed) {
-    fs::remove(part_, ec);
-    // The first failure's own errno (a stale errno from an earlier call would mislead).
-    const int e = failed_ ? write_errno_ : flush_failed ? flush_errno : close_errno;
-    throw RunError("cannot write " + path_.string() + ": " + std::strerror(e ? e : EIO));
-  }
-  fs::rename(part_, path_, ec);
-  if (ec) throw RunError("cannot write " + path_.string() + ": " + ec.message());
+  if (failed_) out_.fail(write_errno_);  // the first failure's own errno
+  out_.commit();                         // flushes, closes, renames; throws naming the path
 }
 
 }  // namespace phrisim

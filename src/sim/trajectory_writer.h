@@ -1,7 +1,8 @@
 // Streams samples to trajectory.csv: header t,x_*,v_*,uh_*,ur_*, then the extras; numbers in
 // shortest round-trip form. Formatting and writing run on a second thread (the loop only copies
-// the row's doubles), so a long run at 1 kHz costs the simulation little. Written to PATH.part
-// and renamed by close(), so a file under the final name is always complete.
+// the row's doubles), so a long run at 1 kHz costs the simulation little. Written through an
+// AtomicFile (a private temporary renamed by close()), so a file under the final name is always
+// complete and a symlink or device under it is refused.
 #pragma once
 #include <atomic>
 #include <condition_variable>
@@ -13,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/atomic_file.h"
 #include "sim/sample.h"
 
 namespace phrisim {
@@ -28,12 +30,12 @@ class TrajectoryWriter {
  public:
   // Throws RunError naming the path when it cannot be created.
   TrajectoryWriter(const std::filesystem::path& path, const TrajectoryColumns& cols);
-  ~TrajectoryWriter();  // an unclosed writer removes its .part file
+  ~TrajectoryWriter();  // an unclosed writer removes its temporary
   TrajectoryWriter(const TrajectoryWriter&) = delete;
   TrajectoryWriter& operator=(const TrajectoryWriter&) = delete;
 
   void write(const Sample& s);
-  // Flushes, closes and renames PATH.part to PATH. Throws RunError on any write failure.
+  // Flushes, closes and renames the temporary to PATH. Throws RunError on any write failure.
   void close();
   const std::vector<std::string>& header() const { return header_; }
   // True once a write has failed (disk full, file-size limit): close() will throw, so the run
@@ -47,14 +49,15 @@ class TrajectoryWriter {
   void writer_thread();
   void stop_writer();
 
-  std::filesystem::path path_, part_;
+  std::filesystem::path path_;
   TrajectoryColumns cols_;
   std::vector<std::string> header_;
   std::vector<int> extra_index_;  // engine extras kept (names not already in the header)
   size_t width_ = 0;              // doubles per row
   std::vector<double> block_;     // rows not yet handed to the writer thread
 
-  std::FILE* file_ = nullptr;
+  AtomicFile out_;
+  std::FILE* file_ = nullptr;  // out_.stream()
   std::mutex mu_;
   std::condition_variable cv_;
   std::deque<std::vector<double>> queue_;

@@ -1,10 +1,13 @@
 #include "sim/mujoco/mujoco_scene.h"
 
 #include <array>
+#include <cerrno>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <system_error>
 
+#include "common/atomic_file.h"
 #include "common/error.h"
 #include "common/paths.h"
 #include "sim/mujoco/mujoco_messages.h"
@@ -93,38 +96,30 @@ fs::path ur5_urdf_path() { return models_dir() / "ur5" / "ur5.urdf"; }
 
 std::shared_ptr<const MujocoScene> load_ur5_scene() { return MujocoScene::load(ur5_scene_path()); }
 
-void export_scene(const fs::path& out) {
+std::string ur5_scene_text() {
   const fs::path src = ur5_scene_path();
   std::ifstream in(src, std::ios::binary);
   if (!in) throw RunError(src.string() + ": cannot read the UR5 scene");
   std::stringstream text;
   text << in.rdbuf();
+  return text.str();
+}
+
+void export_scene(const fs::path& out) {
+  const std::string text = ur5_scene_text();
 
   std::error_code ec;
   if (out.has_parent_path()) fs::create_directories(out.parent_path(), ec);
-  fs::path part = out;
-  part += ".part";
-  {
-    std::ofstream f(part, std::ios::binary | std::ios::trunc);
-    f << text.str();
-    f.flush();
-    if (!f) {
-      fs::remove(part, ec);
-      throw RunError(out.string() + ": cannot write the scene");
-    }
-  }
+  AtomicFile file(out);  // refuses a symlink or a device under `out`
+  file.write(text);
+  if (std::FILE* f = file.stream(); f && std::fflush(f) != 0) file.fail(errno);
   try {
     MujocoMessages messages;
-    (void)load_model(part, messages);  // the written file must stand on its own
+    (void)load_model(file.temp_path(), messages);  // the written file must stand on its own
   } catch (const RunError& e) {
-    fs::remove(part, ec);
     throw RunError(out.string() + ": the exported scene does not load: " + e.what());
   }
-  fs::rename(part, out, ec);
-  if (ec) {
-    fs::remove(part, ec);
-    throw RunError(out.string() + ": cannot write the scene (" + ec.message() + ")");
-  }
+  file.commit();
 }
 
 }  // namespace phrisim

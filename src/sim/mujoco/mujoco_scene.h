@@ -66,5 +66,7 @@ std::shared_ptr<const MujocoScene> load_ur5_scene();
 // nothing else needs to sit beside it) and checks that MuJoCo loads the written file. The file
 // appears under its final name only when complete. Throws RunError naming the path on failure.
 void export_scene(const std::filesystem::path& out);
+// The UR5 scene's MJCF text (what export_scene writes). Throws RunError when it cannot be read.
+std::string ur5_scene_text();
 
 }  // namespace phrisim
