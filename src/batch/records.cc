@@ -1,5 +1,7 @@
 #include "batch/records.h"
 
+#include "common/bounded_read.h"
+
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -20,13 +22,11 @@ namespace phrisim {
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
 
-std::string read_text_file(const fs::path& path, bool* ok) {
-  std::ifstream in(path, std::ios::binary);
-  if (ok) *ok = static_cast<bool>(in);
-  if (!in) return {};
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+std::string read_text_file(const fs::path& path, bool* ok, size_t max_bytes) {
+  ReadFailure why = ReadFailure::none;
+  std::string text = read_file_bounded(path, max_bytes, &why);
+  if (ok) *ok = why == ReadFailure::none;
+  return text;
 }
 
 std::vector<FileRecord> file_records(const std::vector<LoadedScenario>& files) {

@@ -60,6 +60,9 @@ void write_indexes(const std::filesystem::path& root, const std::vector<FileReco
 void write_report(const std::filesystem::path& root, const std::vector<FileRecord>& files,
                   const Outcomes& outcomes, bool plots, bool complete);
 
-std::string read_text_file(const std::filesystem::path& path, bool* ok = nullptr);
+// A summary, manifest, golden or resolved scenario: at most `max_bytes` (64 MiB), read with the
+// limit enforced while reading. `ok` false (and "") when missing, too large or unreadable.
+std::string read_text_file(const std::filesystem::path& path, bool* ok = nullptr,
+                           size_t max_bytes = size_t{64} << 20);
 
 }  // namespace phrisim

@@ -12,6 +12,7 @@
 
 #include "batch/batch.h"
 #include "batch/records.h"
+#include "common/bounded_read.h"
 #include "common/error.h"
 #include "common/numfmt.h"
 #include "runner/runner.h"
@@ -67,27 +68,35 @@ std::vector<std::string> split(const std::string& line) {
   return out;
 }
 
-// Rows 0, stride, 2 stride, ... and the last row.
+// Rows 0, stride, 2 stride, ... and the last row, streamed (two passes when the stride follows
+// from the row count): a long trajectory never sits in memory as text.
 Trajectory read_trajectory(const fs::path& csv, size_t stride_or_zero) {
-  bool ok = false;
-  const std::string text = read_text_file(csv, &ok);
+  constexpr size_t kMaxLine = 1 << 20;
+  constexpr size_t kMaxBytes = size_t{16} << 30;
   Trajectory t;
-  if (!ok) return t;
-  std::istringstream in(text);
   std::string line;
-  std::getline(in, line);
+  size_t rows = 0;
+  {
+    BoundedLineReader count(csv, kMaxLine, kMaxBytes);
+    if (!count.is_open() || !count.next(line)) return t;
+    while (count.next(line))
+      if (!line.empty()) ++rows;
+    if (!count.error().empty()) return Trajectory{};
+  }
+  BoundedLineReader in(csv, kMaxLine, kMaxBytes);
+  if (!in.next(line)) return t;
   t.columns = split(line);
-  std::vector<std::string> lines;
-  while (std::getline(in, line))
-    if (!line.empty()) lines.push_back(line);
-  t.total_rows = lines.size();
-  const size_t stride =
-      stride_or_zero ? stride_or_zero : std::max<size_t>(1, t.total_rows / kTargetSamples);
-  for (size_t r = 0; r < lines.size(); ++r) {
-    if (r % stride != 0 && r + 1 != lines.size()) continue;
-    std::vector<double> row;
-    for (const std::string& c : split(lines[r])) row.push_back(std::strtod(c.c_str(), nullptr));
-    t.rows.push_back(std::move(row));
+  t.total_rows = rows;
+  const size_t stride = stride_or_zero ? stride_or_zero : std::max<size_t>(1, rows / kTargetSamples);
+  size_t r = 0;
+  while (in.next(line)) {
+    if (line.empty()) continue;
+    if (r % stride == 0 || r + 1 == rows) {
+      std::vector<double> row;
+      for (const std::string& c : split(line)) row.push_back(std::strtod(c.c_str(), nullptr));
+      t.rows.push_back(std::move(row));
+    }
+    ++r;
   }
   return t;
 }
@@ -190,6 +199,22 @@ Tolerance tolerance_for(const json& tols, const std::string& field) {
     out.atol = t->value("atol", 0.0);
   }
   return out;
+}
+
+// A tolerance above 1 (relative or absolute) would pass almost anything: the golden is refused.
+void check_tolerances(const json& golden, const fs::path& path) {
+  if (!golden.contains("tolerances")) return;
+  const json& tols = golden["tolerances"];
+  if (!tols.is_object())
+    throw InputError(path.string() + ": error: tolerances must be an object of {rtol, atol}");
+  for (const auto& [field, t] : tols.items())
+    for (const char* key : {"rtol", "atol"}) {
+      if (!t.is_object() || !t.contains(key)) continue;
+      const json& v = t[key];
+      if (!v.is_number() || !(v.get<double>() >= 0 && v.get<double>() <= 1))
+        throw InputError(path.string() + ": error: tolerance " + field + "." + key + " = " +
+                         v.dump() + " (expected a number in [0, 1]: above 1 almost anything passes)");
+    }
 }
 
 // Ratio of the deviation to the tolerance (<= 1 passes).
@@ -328,6 +353,7 @@ int run_regress(const std::vector<LoadedScenario>& files, const RegressOptions& 
         missing.push_back(golden_path.string());
         continue;
       }
+      check_tolerances(golden, golden_path);
       const json now = make_golden(file, p, dir, &golden);
       if (golden.value("resolved_hash", "") != now["resolved_hash"])
         std::fprintf(stderr,
@@ -335,6 +361,10 @@ int run_regress(const std::vector<LoadedScenario>& files, const RegressOptions& 
                      "from\n",
                      where.c_str());
       std::vector<Deviation> devs = compare(golden, now);
+      if (devs.empty())
+        throw InputError(golden_path.string() +
+                         ": error: the golden holds no trajectory column and no summary field: "
+                         "regress would compare nothing (make it with --update)");
       std::sort(devs.begin(), devs.end(),
                 [](const Deviation& a, const Deviation& b) { return a.ratio > b.ratio; });
       if (!devs.empty() && devs.front().ratio > overall_worst.ratio) {

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/bounded_read.h"
 #include "common/error.h"
 #include "common/numfmt.h"
 #include "controllers/controllers.h"
@@ -23,6 +24,7 @@ namespace phrisim {
 namespace {
 
 constexpr size_t kMaxLineBytes = 1 << 20;
+constexpr size_t kMaxCsvBytes = size_t{1} << 30;  // 1 GiB: hours of 1 kHz data
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -70,16 +72,22 @@ IocData read_ioc_csv(const std::filesystem::path& csv) {
   std::error_code ec;
   if (std::filesystem::is_directory(csv, ec))
     throw InputError(SourceLoc{file, 0, 0}, "is a directory, not a CSV file");
-  std::ifstream in(csv, std::ios::binary);
-  if (!in) throw InputError(SourceLoc{file, 0, 0}, "cannot open the data file");
+  // Limits enforced while reading: /dev/zero or a sparse file stops at the first limit.
+  BoundedLineReader in(csv, kMaxLineBytes, kMaxCsvBytes);
+  if (!in.is_open()) throw InputError(SourceLoc{file, 0, 0}, "cannot open the data file");
 
   std::string line;
   int line_no = 0;
   auto next_line = [&]() -> bool {
-    if (!std::getline(in, line)) return false;
+    if (!in.next(line)) {
+      if (!in.error().empty())
+        throw InputError(SourceLoc{file, static_cast<int>(in.line_number()), 1},
+                         in.error() + " (expected a CSV of at most " +
+                             byte_size_text(kMaxCsvBytes) + ", lines of at most " +
+                             byte_size_text(kMaxLineBytes) + ")");
+      return false;
+    }
     ++line_no;
-    if (line.size() > kMaxLineBytes)
-      throw InputError(SourceLoc{file, line_no, 1}, "line longer than 1 MiB");
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line_no == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
     return true;
@@ -167,7 +175,6 @@ IocData read_ioc_csv(const std::filesystem::path& csv) {
           "t = " + fmt_double(t) + " does not increase (previous " + fmt_double(t_prev) + ")");
     t_prev = t;
   }
-  if (in.bad()) throw InputError(SourceLoc{file, line_no, 1}, "read error");
 
   const long N = static_cast<long>(values[0].size());
   IocData d;
@@ -764,12 +771,12 @@ IocFit read_ioc_fit(const std::filesystem::path& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw InputError(SourceLoc{file, 0, 0}, "is a directory, not a fit file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(SourceLoc{file, 0, 0}, "cannot open the IOC fit file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
-  if (text.size() > (1u << 20)) throw InputError(SourceLoc{file, 0, 0}, "fit file over 1 MiB");
+  constexpr size_t kMaxFitBytes = 1 << 20;
+  ReadFailure why = ReadFailure::none;
+  const std::string text = read_file_bounded(path, kMaxFitBytes, &why);
+  if (why != ReadFailure::none)
+    throw InputError(SourceLoc{file, 0, 0},
+                     "cannot read the IOC fit file: " + read_failure_text(why, kMaxFitBytes));
   YAML::Node root;
   try {
     root = YAML::Load(text);
