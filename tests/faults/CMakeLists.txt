@@ -14,3 +14,13 @@ target_compile_definitions(test_faults PRIVATE PHRISIM_BIN="$<TARGET_FILE:phrisi
                                                FAULT_SHIM="$<TARGET_FILE:phrisim_fault_shim>")
 target_link_libraries(test_faults PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_faults phrisim phrisim_fault_shim)
+
+# One test per class of reliability fault (hijacked outputs, destroyed results, resume, stops,
+# SIGPIPE, unchecked writes, unbounded readers), through the binary.
+phrisim_test(test_reliability test_reliability.cc)
+target_compile_definitions(test_reliability PRIVATE PHRISIM_BIN="$<TARGET_FILE:phrisim>")
+if(PHRISIM_SANITIZE)
+  target_compile_definitions(test_reliability PRIVATE PHRISIM_SANITIZED=1)
+endif()
+target_link_libraries(test_reliability PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(test_reliability phrisim)

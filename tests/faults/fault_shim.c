@@ -2,8 +2,9 @@
  * containing $PHRISIM_FAULT_PATH (any path when it is empty) for writing returns a stream whose
  * writes succeed until $PHRISIM_FAULT_BYTES bytes in total (over all such streams of the
  * process) have been written, then fail with ENOSPC -- as write(2) does on a full disk.
- * fopen is interposed rather than write(2) because glibc's stdio calls its internal write,
- * which LD_PRELOAD cannot reach; phrisim writes its result files through fopen/fwrite. */
+ * fopen and fdopen (phrisim's AtomicFile opens its temporary with open(2) and streams through
+ * fdopen; the path then comes from /proc/self/fd) are interposed rather than write(2) because
+ * glibc's stdio calls its internal write, which LD_PRELOAD cannot reach. */
 #define _GNU_SOURCE
 #include <dlfcn.h>
 #include <errno.h>
@@ -11,6 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 static atomic_long written_total;
 
@@ -42,10 +44,25 @@ static int fault_close(void* c) {
   return r;
 }
 
+static FILE* wrap(FILE* f, const char* path, const char* mode);
+
 FILE* fopen(const char* path, const char* mode) {
   static FILE* (*real_fopen)(const char*, const char*);
   if (!real_fopen) real_fopen = (FILE * (*)(const char*, const char*)) dlsym(RTLD_NEXT, "fopen");
-  FILE* f = real_fopen(path, mode);
+  return wrap(real_fopen(path, mode), path, mode);
+}
+
+FILE* fdopen(int fd, const char* mode) {
+  static FILE* (*real_fdopen)(int, const char*);
+  if (!real_fdopen) real_fdopen = (FILE * (*)(int, const char*)) dlsym(RTLD_NEXT, "fdopen");
+  char link[64], path[4096];
+  snprintf(link, sizeof link, "/proc/self/fd/%d", fd);
+  const ssize_t n = readlink(link, path, sizeof path - 1);
+  path[n > 0 ? n : 0] = '\0';
+  return wrap(real_fdopen(fd, mode), path, mode);
+}
+
+static FILE* wrap(FILE* f, const char* path, const char* mode) {
   const char* pattern = getenv("PHRISIM_FAULT_PATH");
   if (!f || !pattern || !strpbrk(mode, "wa") || !strstr(path, pattern)) return f;
   struct fault_cookie* fc = malloc(sizeof *fc);

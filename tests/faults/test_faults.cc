@@ -114,8 +114,11 @@ class Faults : public ::testing::Test {
   }
   static void expect_no_partial_files(const fs::path& out) {
     if (!fs::exists(out)) return;
-    for (const auto& e : fs::directory_iterator(out))
-      EXPECT_NE(e.path().extension(), ".part") << "left behind: " << e.path();
+    for (const auto& e : fs::directory_iterator(out)) {  // AtomicFile's NAME.part-XXXXXX
+      EXPECT_EQ(e.path().filename().string().find(".part"), std::string::npos)
+          << "left behind: " << e.path();
+      EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos);
+    }
   }
   fs::path dir_;
 };
@@ -267,7 +270,10 @@ class Signals : public Faults {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
     std::error_code ec;
     while (std::chrono::steady_clock::now() < deadline) {
-      if (fs::file_size(out / "trajectory.csv.part", ec) > 100000 && !ec) return true;
+      for (fs::directory_iterator it(out, ec), end; !ec && it != end; it.increment(ec))
+        if (it->path().filename().string().rfind("trajectory.csv.part-", 0) == 0 &&
+            fs::file_size(it->path(), ec) > 100000 && !ec)
+          return true;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     return false;
@@ -324,7 +330,7 @@ TEST_F(Signals, SecondSignalExitsAtOnce) {
   // second one.
   EXPECT_TRUE(r.code == 128 + SIGTERM || r.code == 128 + SIGINT) << r.code << ": " << r.err;
   EXPECT_NE(r.err.find("second signal"), std::string::npos) << r.err;
-  // Nothing under a final name: the half-written trajectory stays a .part file.
+  // Nothing under a final name: the half-written trajectory stays a temporary.
   EXPECT_FALSE(fs::exists(out / "summary.json"));
   EXPECT_FALSE(fs::exists(out / "trajectory.csv"));
 }

@@ -233,7 +233,8 @@ TEST_F(Ur5Model, ExportedSceneIsSelfContainedAndOpensInTestspeed) {
   const fs::path out = dir / "sub" / "scene.xml";
   export_scene(out);
   ASSERT_TRUE(fs::exists(out));
-  EXPECT_FALSE(fs::exists(dir / "sub" / "scene.xml.part"));
+  for (const auto& e : fs::directory_iterator(dir / "sub"))  // no temporary left beside it
+    EXPECT_EQ(e.path().filename(), "scene.xml");
   const auto copy = MujocoScene::load(out);
   EXPECT_EQ(copy->model()->nbody, scene->model()->nbody);
   EXPECT_EQ(copy->model()->nu, scene->model()->nu);
