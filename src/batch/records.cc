@@ -42,7 +42,7 @@ std::vector<FileRecord> file_records(const std::vector<LoadedScenario>& files) {
       auto it = inputs.find(key);
       if (it == inputs.end()) it = inputs.emplace(key, point_inputs_hash(p.scenario)).first;
       r.points.push_back({p.folder, p.sweep_values, p.scenario.metrics.windows,
-                          text_hash(p.resolved_yaml), it->second});
+                          text_hash(p.resolved_yaml()), it->second});
     }
     out.push_back(std::move(r));
   }

@@ -153,7 +153,7 @@ json make_golden(const LoadedScenario& file, const ScenarioPoint& p, const fs::p
   json g;
   g["scenario"] = file.name;
   g["folder"] = p.folder;
-  g["resolved_hash"] = text_hash(p.resolved_yaml);
+  g["resolved_hash"] = text_hash(p.resolved_yaml());
   g["engine"] = p.scenario.sim.engine;
   g["tolerances"] = old && old->contains("tolerances") ? (*old)["tolerances"]
                                                        : default_tolerances(p.scenario.sim.engine);

@@ -201,7 +201,7 @@ PointOutcome run_point(const ScenarioPoint& point, const fs::path& dir, const Ru
   std::error_code ec;
   fs::remove(dir / "summary.json", ec);
   fs::remove(dir / "video.mp4", ec);
-  write_file_atomic(dir / "scenario.resolved.yaml", point.resolved_yaml);
+  write_file_atomic(dir / "scenario.resolved.yaml", point.resolved_yaml());
 
   PointOutcome outcome;
   outcome.folder = point.folder;

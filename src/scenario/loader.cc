@@ -294,7 +294,6 @@ LoadedScenario load(const std::string& text, const std::string& path,
           ctx, axes.front().key_loc,
           "sweep point folder '" + point.folder.substr(0, 60) + "...' is longer than 255 bytes");
     point.scenario = convert_scenario(tree, path, ctx.texts);
-    point.resolved_yaml = scenario_to_yaml(point.scenario);
     out.points.push_back(std::move(point));
     // Odometer: the last key varies fastest.
     for (size_t a = axes.size(); a-- > 0;) {
@@ -307,6 +306,8 @@ LoadedScenario load(const std::string& text, const std::string& path,
 }
 
 }  // namespace
+
+std::string ScenarioPoint::resolved_yaml() const { return scenario_to_yaml(scenario); }
 
 LoadedScenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
   std::string text, why;

@@ -19,7 +19,8 @@ struct ScenarioPoint {
   std::string folder;
   // The scenario after defaults, overrides and the sweep point, as YAML, without `sweep` and
   // `extends`; loading it reproduces `scenario` exactly (numbers in shortest round-trip form).
-  std::string resolved_yaml;
+  // Made on demand (scenario_to_yaml): a 100k-point sweep keeps no 100k texts in memory.
+  std::string resolved_yaml() const;
 };
 
 struct LoadedScenario {

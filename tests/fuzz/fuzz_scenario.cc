@@ -14,11 +14,11 @@ void check_round_trip(const phrisim::LoadedScenario& sc) {
     const phrisim::ScenarioPoint& p = sc.points[i];
     phrisim::LoadedScenario again;
     try {
-      again = phrisim::load_scenario_text(p.resolved_yaml, "/nonexistent-fuzz/resolved.yaml");
+      again = phrisim::load_scenario_text(p.resolved_yaml(), "/nonexistent-fuzz/resolved.yaml");
     } catch (const std::exception& e) {
       phrisim_fuzz::property_failed("fuzz_scenario", std::string("resolved YAML does not load: ") +
                                                          e.what() + "\n--- resolved ---\n" +
-                                                         p.resolved_yaml);
+                                                         p.resolved_yaml());
     }
     if (again.points.size() != 1)
       phrisim_fuzz::property_failed("fuzz_scenario", "resolved YAML has a sweep");

@@ -570,11 +570,11 @@ std::vector<std::string> yaml_files_under(const std::string& dir) {
 }
 
 void expect_round_trip(const ScenarioPoint& p, const TempDir& dir) {
-  const std::string path = dir.file("resolved.yaml", p.resolved_yaml);
+  const std::string path = dir.file("resolved.yaml", p.resolved_yaml());
   const LoadedScenario again = load_scenario(path);
   ASSERT_EQ(again.points.size(), 1u);
-  EXPECT_EQ(scenario_difference(p.scenario, again.points[0].scenario), "") << p.resolved_yaml;
-  EXPECT_EQ(again.points[0].resolved_yaml, p.resolved_yaml);  // a fixed point
+  EXPECT_EQ(scenario_difference(p.scenario, again.points[0].scenario), "") << p.resolved_yaml();
+  EXPECT_EQ(again.points[0].resolved_yaml(), p.resolved_yaml());  // a fixed point
   EXPECT_FALSE(again.has_sweep);
 }
 
@@ -630,7 +630,7 @@ TEST(ScenarioRefHSchedule, DefaultIsEmptyAndAnEmptyListIsNoSchedule) {
   EXPECT_TRUE(one("name: a\n").task.ref_h_schedule.empty());
   EXPECT_TRUE(one("task: {ref_h_schedule: []}\n").task.ref_h_schedule.empty());
   // Written only when given (like controller.arbitration): files without it resolve as before.
-  EXPECT_EQ(text("name: a\n").points[0].resolved_yaml.find("ref_h_schedule"), std::string::npos);
+  EXPECT_EQ(text("name: a\n").points[0].resolved_yaml().find("ref_h_schedule"), std::string::npos);
 }
 
 TEST(ScenarioRefHSchedule, PairsInFlowAndBlockForm) {
@@ -650,10 +650,10 @@ TEST(ScenarioRefHSchedule, RoundTripsAndIsPartOfTheComparison) {
       "task: {ref_h: [0.3, 0], ref_h_schedule: [[3.0, [0.6, 0]], [5.0000000000000001, "
       "[0.30000000000000004, -1e-17]]]}\n");
   expect_round_trip(l.points.at(0), dir);
-  EXPECT_NE(l.points[0].resolved_yaml.find(
+  EXPECT_NE(l.points[0].resolved_yaml().find(
                 "ref_h_schedule: [[3, [0.6, 0]], [5, [0.30000000000000004, -1e-17]]]"),
             std::string::npos)
-      << l.points[0].resolved_yaml;
+      << l.points[0].resolved_yaml();
   Scenario other = l.points[0].scenario;
   other.task.ref_h_schedule[1].second(1) = 0;
   EXPECT_EQ(scenario_difference(l.points[0].scenario, other), "task.ref_h_schedule");
@@ -744,7 +744,7 @@ TEST(ScenarioFuzz, RandomMutationsLoadOrFailCleanly) {
       const LoadedScenario l = load_scenario_text(t, file);
       ++loaded;
       for (const ScenarioPoint& p : l.points) {
-        const LoadedScenario again = load_scenario_text(p.resolved_yaml, file);
+        const LoadedScenario again = load_scenario_text(p.resolved_yaml(), file);
         EXPECT_EQ(scenario_difference(p.scenario, again.points.at(0).scenario), "") << t;
       }
     } catch (const InputError& e) {

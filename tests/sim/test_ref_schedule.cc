@@ -149,8 +149,6 @@ TEST(RefHSchedule, RunnerOutputWithARepeatedTargetMatchesNoSchedule) {
     with.scenario.task.ref_h_schedule = {{3.0, with.scenario.task.ref_h}};
     without.scenario = with.scenario;
     without.scenario.task.ref_h_schedule.clear();
-    with.resolved_yaml = scenario_to_yaml(with.scenario);
-    without.resolved_yaml = scenario_to_yaml(without.scenario);
     const PointOutcome a = run_point(with, dir / "with", {});
     const PointOutcome b = run_point(without, dir / "without", {});
     ASSERT_TRUE(a.ok && b.ok) << a.reason << b.reason;
