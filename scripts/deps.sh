@@ -12,6 +12,7 @@ PACKAGES=(
   libslicot-dev liblapack-dev liblapacke-dev gfortran
   libosmesa6-dev libavcodec-dev libavformat-dev libswscale-dev libavutil-dev
   python3 python3-numpy python3-matplotlib python3-scipy
+  python3-dev pybind11-dev python3-pybind11 python3-pytest  # the phrisim Python module, its tests
   clang-format
 )
 

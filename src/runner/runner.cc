@@ -142,36 +142,25 @@ bool uses_arbitration(const Scenario& sc) {
   return c.switching || c.arbitration.enabled || !c.alpha_schedule.empty();
 }
 
-// One simulated point: the gains, the engine, the human and the loop, with the given sinks.
-struct Simulation {
-  Game game;
-  std::unique_ptr<RobotPolicy> policy;  // fixed gains, or gains that follow alpha / switch
-  ControllerGains robot;                // the gains at t = 0
-  std::unique_ptr<Engine> engine;
-  std::unique_ptr<Human> human;
-  bool closed_form = false;
-
-  Simulation(const Scenario& sc, const RunOptions& opt)
-      : game(scenario_game(sc)), policy(make_robot_policy(sc, game)), robot(policy->gains()) {
-    human = std::make_unique<Human>(sc.human, game, robot, sc.sim.dt);
-    engine = make_engine(sc, opt);
-    closed_form = policy->fixed() && sc.sim.engine == "linear" && human->is_ideal();
-  }
-
-  LoopResult run(const Scenario& sc, const LoopOutputs& out) {
-    return closed_form ? run_closed_form(sc, game, robot, *human, out)
-                       : run_stepped(sc, game, *policy, *human, *engine, out);
-  }
-};
-
 Vec shared_reference(const ControllerGains& g) {
   return g.type == ControllerType::cgt ? g.z_ref : Vec();
 }
 
 }  // namespace
 
+Simulation::Simulation(const Scenario& sc, const RunOptions& opt)
+    : game(scenario_game(sc)), policy(make_robot_policy(sc, game)), robot(policy->gains()) {
+  human = std::make_unique<Human>(sc.human, game, robot, sc.sim.dt);
+  engine = make_engine(sc, opt);
+  closed_form = !opt.stepped && policy->fixed() && sc.sim.engine == "linear" && human->is_ideal();
+}
+
+LoopResult Simulation::run(const Scenario& sc, const LoopOutputs& out) {
+  return closed_form ? run_closed_form(sc, game, robot, *human, out)
+                     : run_stepped(sc, game, *policy, *human, *engine, out);
+}
+
 PointOutcome run_point(const ScenarioPoint& point, const fs::path& dir, const RunOptions& opt) {
-  const Scenario& sc = point.scenario;
   const auto wall_start = std::chrono::steady_clock::now();
   ensure_dir(dir);
   // A point is complete when summary.json exists: remove an old one before anything else.
@@ -180,6 +169,24 @@ PointOutcome run_point(const ScenarioPoint& point, const fs::path& dir, const Ru
   fs::remove(dir / "video.mp4", ec);
   write_file_atomic(dir / "scenario.resolved.yaml", point.resolved_yaml);
 
+  PointOutcome outcome = simulate_point(
+      point, opt,
+      [&](const TrajectoryColumns& cols) {
+        return std::make_unique<TrajectoryWriter>(dir / "trajectory.csv", cols);
+      },
+      dir / "video.mp4");
+  // Machine-dependent figures live under "resources" (left out of identity comparisons).
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  outcome.summary["resources"] = {{"peak_rss_mb", peak_rss_mb()}, {"wall_s", wall}};
+  write_file_atomic(dir / "summary.json", outcome.summary.dump(2) + "\n");
+  return outcome;
+}
+
+PointOutcome simulate_point(const ScenarioPoint& point, const RunOptions& opt,
+                            const TrajectorySinkFactory& open_trajectory,
+                            const fs::path& video_path) {
+  const Scenario& sc = point.scenario;
   PointOutcome outcome;
   outcome.folder = point.folder;
   json summary;
@@ -199,7 +206,7 @@ PointOutcome run_point(const ScenarioPoint& point, const fs::path& dir, const Ru
     cols.alpha_active = uses_arbitration(sc);
     cols.ref_h = !sc.task.ref_h_schedule.empty();
     cols.engine_extras = sim.engine->extra_columns();
-    TrajectoryWriter traj(dir / "trajectory.csv", cols);
+    const std::unique_ptr<TrajectorySink> traj = open_trajectory(cols);
     std::unique_ptr<VideoRecorder> video;
     LoopOutputs out;
     // The loop stops on a signal (opt.stop) or, with -1, once the trajectory cannot be written
@@ -207,21 +214,21 @@ PointOutcome run_point(const ScenarioPoint& point, const fs::path& dir, const Ru
     std::atomic<int> stop{0};
     out.stop = &stop;
     out.on_output = [&](const Sample& s) {
-      traj.write(s);
-      if (traj.failed())
+      traj->write(s);
+      if (traj->failed())
         stop = -1;
       else if (opt.stop && opt.stop->load(std::memory_order_relaxed) != 0)
         stop = opt.stop->load();
     };
-    if (opt.video || sc.video.enabled) {
-      video = std::make_unique<VideoRecorder>(sc.video, sc, dir / "video.mp4",
-                                              shared_reference(sim.robot));
+    if (!video_path.empty() && (opt.video || sc.video.enabled)) {
+      video =
+          std::make_unique<VideoRecorder>(sc.video, sc, video_path, shared_reference(sim.robot));
       out.frame_times = VideoRecorder::frame_times(sc.sim.duration, sc.video.fps);
       out.on_frame = [&](const Sample& s) { video->add_frame(s); };
     }
     const LoopResult r = sim.run(sc, out);
     t_reached = r.t_end;
-    traj.close();
+    traj->close();
     if (video) video->finish();
     summary["status"] = r.ok ? "ok" : r.interrupted ? "interrupted" : "failed";
     if (!r.ok) summary["reason"] = r.reason;
@@ -251,12 +258,7 @@ PointOutcome run_point(const ScenarioPoint& point, const fs::path& dir, const Ru
     outcome.ok = false;
     outcome.reason = e.what();
   }
-  // Machine-dependent figures live under "resources" (left out of identity comparisons).
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  summary["resources"] = {{"peak_rss_mb", peak_rss_mb()}, {"wall_s", wall}};
-  outcome.summary = summary;
-  write_file_atomic(dir / "summary.json", summary.dump(2) + "\n");
+  outcome.summary = std::move(summary);
   return outcome;
 }
 

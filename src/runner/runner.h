@@ -3,6 +3,7 @@
 #pragma once
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -11,6 +12,8 @@
 
 #include "controllers/controllers.h"
 #include "scenario/loader.h"
+#include "sim/loop.h"
+#include "sim/trajectory_writer.h"
 
 namespace phrisim {
 
@@ -24,6 +27,9 @@ struct RunOptions {
   // Non-zero (a signal number, see StopSignals) asks the running point to stop: it is written
   // with status "interrupted" and run_scenario starts no further point.
   const std::atomic<int>* stop = nullptr;
+  // The step loop even where the closed form applies (a linear plant with a noise-free ideal
+  // human): what the Python Env steps.
+  bool stepped = false;
 };
 
 struct PointOutcome {
@@ -40,6 +46,32 @@ Game scenario_game(const Scenario& sc);
 ControllerGains solve_scenario_gains(const Scenario& sc, const Game& game);
 // The "controller" object of summary.json (also what `gains --json` prints).
 nlohmann::ordered_json controller_json(const ControllerGains& g);
+
+// One simulated point: the gains, the engine, the human and the loop that runs them.
+struct Simulation {
+  Game game;
+  std::unique_ptr<RobotPolicy> policy;  // fixed gains, or gains that follow alpha / switch
+  ControllerGains robot;                // the gains at t = 0
+  std::unique_ptr<Engine> engine;
+  std::unique_ptr<Human> human;
+  bool closed_form = false;  // run() solves the loop in closed form (else it steps)
+
+  // Throws RunError when the gains or the human's game cannot be solved.
+  Simulation(const Scenario& sc, const RunOptions& opt);
+  LoopResult run(const Scenario& sc, const LoopOutputs& out);
+};
+
+// Opens the sink a point's trajectory goes to, given its columns.
+using TrajectorySinkFactory =
+    std::function<std::unique_ptr<TrajectorySink>(const TrajectoryColumns&)>;
+
+// Simulates one point: the trajectory into the sink `open_trajectory` returns, the video (when
+// asked for, and `video_path` is not empty) into `video_path`, and the outcome with
+// summary.json's content less `resources`. Never throws for run failures (a trajectory that
+// cannot be written is one): they become ok = false with the reason, status "failed".
+PointOutcome simulate_point(const ScenarioPoint& point, const RunOptions& opt,
+                            const TrajectorySinkFactory& open_trajectory,
+                            const std::filesystem::path& video_path);
 
 // Runs one point into `dir` (created if needed). Never throws for run failures: they become
 // ok = false with the reason and status "failed" in summary.json. Throws RunError only when the

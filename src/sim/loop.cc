@@ -83,78 +83,104 @@ LoopResult run_stepped(const Scenario& sc, const Game& game, const ControllerGai
   return run_stepped(sc, game, policy, human, engine, out);
 }
 
+Stepper::Stepper(const Scenario& sc, const Game& game, RobotPolicy& robot, Human& human,
+                 Engine& engine, const LoopOutputs& out)
+    : sc_(sc),
+      game_(game),
+      robot_(robot),
+      human_(human),
+      engine_(engine),
+      out_(out),
+      steps_(whole_steps(sc.sim.duration, sc.sim.dt, "sim.duration")),
+      stride_(whole_steps(sc.output_dt(), sc.sim.dt, "sim.output_dt")),
+      costs_(game, sc.sim.dt, sc.metrics.windows),
+      frames_(frame_steps(out.frame_times, sc.sim.dt)),
+      changes_(ref_h_changes(sc)),
+      positions_(engine.dof()),
+      u_h_prev_(Vec::Zero(engine.dof())) {
+  s_.ref_h = game.ref_h;
+  prepare();
+}
+
+void Stepper::prepare() {
+  Sample& s = s_;
+  s.t = static_cast<double>(k_) * sc_.sim.dt;
+  s.z = engine_.z();
+  robot_.update(k_, s.t, s.z, u_h_prev_);
+  if (next_change_ < changes_.size() && changes_[next_change_].step == k_) {
+    s.ref_h = changes_[next_change_++].ref_h;
+    robot_.set_references(s.ref_h, game_.ref_r);
+    human_.set_references(s.ref_h, robot_.gains());
+    costs_.set_ref_h(s.ref_h);
+  } else if (robot_.gains_changed()) {
+    human_.set_robot_gains(robot_.gains());
+  }
+  s.alpha = robot_.alpha();
+  s.active = robot_.active();
+  s.u_h = human_.effort(s.z);
+  s.u_h_nominal = human_.nominal(s.z);
+  s.u_r = robot_.effort(s.z);
+  u_h_prev_ = s.u_h;
+  s.f_meas = engine_.f_meas();
+}
+
+bool Stepper::advance(const Vec& u_r) {
+  Sample& s = s_;
+  if (&u_r != &s.u_r) s.u_r = u_r;
+  const long k = k_;
+  const bool is_output = k % stride_ == 0;
+  const bool is_frame = next_frame_ < frames_.size() && frames_[next_frame_] == k;
+  if (is_output || is_frame) {
+    s.q = engine_.joint_positions();
+    s.extras.clear();
+    engine_.extra_values(s.extras);
+  }
+  if (is_frame) set_shared_ref(s, robot_.gains());
+  if (is_output) {
+    positions_.append(s.z.data());
+    if (out_.on_output) out_.on_output(s);
+  }
+  while (next_frame_ < frames_.size() && frames_[next_frame_] == k) {
+    if (out_.on_frame) out_.on_frame(s);
+    ++next_frame_;
+  }
+  result_.t_end = s.t;
+  last_J_r_ = 0;
+  done_ = true;
+  if (k == steps_) return false;
+  if (stop_requested(out_, s.t, result_)) return false;
+  if (!s.u_h.allFinite() || !s.u_r.allFinite()) {
+    result_.ok = false;
+    result_.reason = "an effort became NaN or infinite at t = " + std::to_string(s.t);
+    return false;
+  }
+  last_J_r_ = costs_.add_step(k, s.z, s.u_h, s.u_r, s.u_h_nominal).J_r;
+  if (!engine_.step(s.u_h, s.u_r)) {
+    result_.ok = false;
+    result_.reason =
+        engine_.failure_reason() + " (at t = " + std::to_string(s.t + sc_.sim.dt) + ")";
+    return false;
+  }
+  done_ = false;
+  ++k_;
+  prepare();
+  return true;
+}
+
+LoopResult Stepper::result() const {
+  LoopResult r = result_;
+  r.metrics.windows = costs_.windows();
+  r.metrics.E_u = costs_.E_u_total();
+  finish_metrics(r, positions_, sc_.output_dt(), engine_.z());
+  return r;
+}
+
 LoopResult run_stepped(const Scenario& sc, const Game& game, RobotPolicy& robot, Human& human,
                        Engine& engine, const LoopOutputs& out) {
-  const double dt = sc.sim.dt;
-  const long steps = whole_steps(sc.sim.duration, dt, "sim.duration");
-  const long stride = whole_steps(sc.output_dt(), dt, "sim.output_dt");
-  const int n = engine.dof();
-  StepCostIntegrator costs(game, dt, sc.metrics.windows);
-  const std::vector<long> frames = frame_steps(out.frame_times, dt);
-  size_t next_frame = 0;
-
-  const std::vector<RefChange> changes = ref_h_changes(sc);
-  size_t next_change = 0;
-
-  LoopResult result;
-  PositionRecord positions(n);  // bounded memory: spilled to a temporary file on long runs
-  Sample s;
-  s.ref_h = game.ref_h;
-  Vec u_h_prev = Vec::Zero(n);
-  for (long k = 0; k <= steps; ++k) {
-    s.t = static_cast<double>(k) * dt;
-    s.z = engine.z();
-    robot.update(k, s.t, s.z, u_h_prev);
-    if (next_change < changes.size() && changes[next_change].step == k) {
-      s.ref_h = changes[next_change++].ref_h;
-      robot.set_references(s.ref_h, game.ref_r);
-      human.set_references(s.ref_h, robot.gains());
-      costs.set_ref_h(s.ref_h);
-    } else if (robot.gains_changed()) {
-      human.set_robot_gains(robot.gains());
-    }
-    s.alpha = robot.alpha();
-    s.active = robot.active();
-    s.u_h = human.effort(s.z);
-    s.u_h_nominal = human.nominal(s.z);
-    s.u_r = robot.effort(s.z);
-    u_h_prev = s.u_h;
-    s.f_meas = engine.f_meas();
-    const bool is_output = k % stride == 0;
-    const bool is_frame = next_frame < frames.size() && frames[next_frame] == k;
-    if (is_output || is_frame) {
-      s.q = engine.joint_positions();
-      s.extras.clear();
-      engine.extra_values(s.extras);
-    }
-    if (is_frame) set_shared_ref(s, robot.gains());
-    if (is_output) {
-      positions.append(s.z.data());
-      if (out.on_output) out.on_output(s);
-    }
-    while (next_frame < frames.size() && frames[next_frame] == k) {
-      if (out.on_frame) out.on_frame(s);
-      ++next_frame;
-    }
-    result.t_end = s.t;
-    if (k == steps) break;
-    if (stop_requested(out, s.t, result)) break;
-    if (!s.u_h.allFinite() || !s.u_r.allFinite()) {
-      result.ok = false;
-      result.reason = "an effort became NaN or infinite at t = " + std::to_string(s.t);
-      break;
-    }
-    costs.add_step(k, s.z, s.u_h, s.u_r, s.u_h_nominal);
-    if (!engine.step(s.u_h, s.u_r)) {
-      result.ok = false;
-      result.reason = engine.failure_reason() + " (at t = " + std::to_string(s.t + dt) + ")";
-      break;
-    }
+  Stepper stepper(sc, game, robot, human, engine, out);
+  while (stepper.advance(stepper.current().u_r)) {
   }
-  result.metrics.windows = costs.windows();
-  result.metrics.E_u = costs.E_u_total();
-  finish_metrics(result, positions, sc.output_dt(), engine.z());
-  return result;
+  return stepper.result();
 }
 
 LoopResult run_closed_form(const Scenario& sc, const Game& game, const ControllerGains& robot,

@@ -49,9 +49,63 @@ struct RefChange {
 // [1, duration / dt - 1] or not strictly increasing).
 std::vector<RefChange> ref_h_changes(const Scenario& sc);
 
-// Steps `engine` from its current state for sc.sim.duration; the robot acts through `robot`.
-// Each step k: robot.update, then (at a RefChange's step) the new target to the robot, the
-// human and the costs, then the efforts.
+// The step loop one step at a time: run_stepped drives it with the robot controller's own
+// effort, the Python Env (src/python) with an effort chosen in Python. The constructor
+// prepares step 0 and each advance() the next: step k is robot.update, then (at a RefChange's
+// step) the new target to the robot, the human and the costs, then the efforts.
+class Stepper {
+ public:
+  // Steps `engine` from its current state for sc.sim.duration. The arguments must outlive the
+  // stepper. Throws InputError when duration or output_dt is not a whole number of steps.
+  Stepper(const Scenario& sc, const Game& game, RobotPolicy& robot, Human& human, Engine& engine,
+          const LoopOutputs& out);
+  Stepper(const Stepper&) = delete;
+  Stepper& operator=(const Stepper&) = delete;
+
+  // Step k as prepared, not yet recorded: t, z, f_meas, the human's efforts, alpha, active,
+  // ref_h, and in u_r the robot controller's own effort.
+  const Sample& current() const { return s_; }
+  long step() const { return k_; }
+  long steps() const { return steps_; }
+  // True once the last step (t = duration) was recorded or the run stopped early.
+  bool done() const { return done_; }
+  // Records step k with the robot's effort u_r (held over [t_k, t_k + dt)), integrates the
+  // step's costs, advances the engine and prepares step k + 1; at the last step it only
+  // records. Returns !done(). Must not be called once done().
+  bool advance(const Vec& u_r);
+  // The robot's cost J_r (eq. 6) over the step advance() integrated last: its exact integral
+  // over [t_k, t_k + dt), the amount the summary's J_r sums (0 if no step was integrated).
+  double last_robot_cost() const { return last_J_r_; }
+  // The run's outcome so far: ok, reason, t_end, and the metrics (settling time, overshoot
+  // and final state from the samples recorded).
+  LoopResult result() const;
+
+ private:
+  void prepare();
+
+  const Scenario& sc_;
+  const Game& game_;
+  RobotPolicy& robot_;
+  Human& human_;
+  Engine& engine_;
+  const LoopOutputs& out_;
+  long steps_, stride_;
+  StepCostIntegrator costs_;
+  std::vector<long> frames_;
+  size_t next_frame_ = 0;
+  std::vector<RefChange> changes_;
+  size_t next_change_ = 0;
+  PositionRecord positions_;  // bounded memory: spilled to a temporary file on long runs
+  LoopResult result_;
+  Sample s_;
+  Vec u_h_prev_;
+  long k_ = 0;
+  bool done_ = false;
+  double last_J_r_ = 0;
+};
+
+// Steps `engine` from its current state for sc.sim.duration; the robot acts through `robot`
+// (a Stepper advanced with the controller's own effort).
 LoopResult run_stepped(const Scenario& sc, const Game& game, RobotPolicy& robot, Human& human,
                        Engine& engine, const LoopOutputs& out);
 // The same with constant gains.

@@ -80,8 +80,8 @@ void StepCostIntegrator::set_ref_h(const Vec& ref_h) {
   build_step_forms();
 }
 
-void StepCostIntegrator::add_step(long k, const Vec& z, const Vec& u_h, const Vec& u_r,
-                                  const Vec& u_h_nominal) {
+StepCostIntegrator::StepCosts StepCostIntegrator::add_step(long k, const Vec& z, const Vec& u_h,
+                                                           const Vec& u_r, const Vec& u_h_nominal) {
   const int nz = 2 * n_;
   w_.head(nz) = z;
   w_.segment(nz, n_) = u_h;
@@ -105,6 +105,7 @@ void StepCostIntegrator::add_step(long k, const Vec& z, const Vec& u_h, const Ve
       win.umax = std::max(win.umax, unom);
     }
   }
+  return {jh, jr};
 }
 
 namespace {

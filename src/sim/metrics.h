@@ -35,7 +35,11 @@ class StepCostIntegrator {
  public:
   StepCostIntegrator(const Game& g, double dt, const std::vector<double>& windows);
   // Adds step k (t_k = k dt) with state z_k, applied efforts and the nominal human effort.
-  void add_step(long k, const Vec& z, const Vec& u_h, const Vec& u_r, const Vec& u_h_nominal);
+  // Returns the step's integrals of the J_h and J_r integrands over [t_k, t_k + dt).
+  struct StepCosts {
+    double J_h, J_r;
+  };
+  StepCosts add_step(long k, const Vec& z, const Vec& u_h, const Vec& u_r, const Vec& u_h_nominal);
   // The human's target is ref_h for the steps added from now on (eqs. 5-6 with r_h(t)).
   void set_ref_h(const Vec& ref_h);
   // Completed windows; windows not reached (a run stopped early) keep what was integrated.

@@ -15,8 +15,7 @@ void add_group(std::vector<std::string>& h, const char* prefix, int n) {
 }
 }  // namespace
 
-TrajectoryWriter::TrajectoryWriter(const fs::path& path, const TrajectoryColumns& cols)
-    : path_(path), part_(path.string() + ".part"), cols_(cols) {
+TrajectoryLayout::TrajectoryLayout(const TrajectoryColumns& cols) : cols_(cols) {
   const int n = cols.dof;
   header_ = {"t"};
   add_group(header_, "x_", n);
@@ -37,13 +36,36 @@ TrajectoryWriter::TrajectoryWriter(const fs::path& path, const TrajectoryColumns
     header_.push_back(cols.engine_extras[i]);
     extra_index_.push_back(static_cast<int>(i));
   }
-  width_ = header_.size();
+}
+
+void TrajectoryLayout::append_row(const Sample& s, std::vector<double>& row) const {
+  row.push_back(s.t);
+  const int n = cols_.dof;
+  auto vec = [&](const Vec& v, int count) {
+    for (int i = 0; i < count; ++i) row.push_back(v(i));
+  };
+  vec(s.z, 2 * n);
+  vec(s.u_h, n);
+  vec(s.u_r, n);
+  vec(s.u_h_nominal, n);
+  vec(s.f_meas, n);
+  if (cols_.alpha_active) {
+    row.push_back(s.alpha);
+    row.push_back(static_cast<double>(s.active));
+  }
+  if (cols_.ref_h) vec(s.ref_h, 2 * n);
+  for (int i : extra_index_)
+    row.push_back(static_cast<size_t>(i) < s.extras.size() ? s.extras[i] : 0.0);
+}
+
+TrajectoryWriter::TrajectoryWriter(const fs::path& path, const TrajectoryColumns& cols)
+    : path_(path), part_(path.string() + ".part"), layout_(cols), width_(layout_.width()) {
   file_ = std::fopen(part_.c_str(), "wb");
   if (!file_) throw RunError("cannot write " + part_.string() + ": " + std::strerror(errno));
   std::string head;
-  for (size_t i = 0; i < header_.size(); ++i) {
-    if (i) head += ',';
-    head += header_[i];
+  for (const std::string& name : layout_.header()) {
+    if (!head.empty()) head += ',';
+    head += name;
   }
   head += '\n';
   if (std::fwrite(head.data(), 1, head.size(), file_) != head.size()) {
@@ -64,23 +86,7 @@ TrajectoryWriter::~TrajectoryWriter() {
 }
 
 void TrajectoryWriter::write(const Sample& s) {
-  block_.push_back(s.t);
-  const int n = cols_.dof;
-  auto vec = [&](const Vec& v, int count) {
-    for (int i = 0; i < count; ++i) block_.push_back(v(i));
-  };
-  vec(s.z, 2 * n);
-  vec(s.u_h, n);
-  vec(s.u_r, n);
-  vec(s.u_h_nominal, n);
-  vec(s.f_meas, n);
-  if (cols_.alpha_active) {
-    block_.push_back(s.alpha);
-    block_.push_back(static_cast<double>(s.active));
-  }
-  if (cols_.ref_h) vec(s.ref_h, 2 * n);
-  for (int i : extra_index_)
-    block_.push_back(static_cast<size_t>(i) < s.extras.size() ? s.extras[i] : 0.0);
+  layout_.append_row(s, block_);
   if (block_.size() >= kRowsPerBlock * width_) hand_over_block();
 }
 

@@ -24,21 +24,48 @@ struct TrajectoryColumns {
   bool ref_h = false;                      // `refh_1..refh_2n` (task.ref_h_schedule given)
 };
 
-class TrajectoryWriter {
+// The columns of trajectory.csv and a sample's values in that order (the file and the
+// in-memory TrajectoryTable share it, so they hold the same numbers).
+class TrajectoryLayout {
+ public:
+  explicit TrajectoryLayout(const TrajectoryColumns& cols);
+  const std::vector<std::string>& header() const { return header_; }
+  size_t width() const { return header_.size(); }  // doubles per row
+  // Appends the row of `s` (width() doubles) to `row`.
+  void append_row(const Sample& s, std::vector<double>& row) const;
+
+ private:
+  TrajectoryColumns cols_;
+  std::vector<std::string> header_;
+  std::vector<int> extra_index_;  // engine extras kept (names not already in the header)
+};
+
+// Where a run's output samples go: trajectory.csv (TrajectoryWriter) or memory
+// (TrajectoryTable).
+class TrajectorySink {
+ public:
+  virtual ~TrajectorySink() = default;
+  virtual void write(const Sample& s) = 0;
+  // True once a write has failed: the run can stop instead of simulating on for nothing.
+  virtual bool failed() const { return false; }
+  // Completes the output; throws RunError when it cannot be.
+  virtual void close() {}
+};
+
+class TrajectoryWriter : public TrajectorySink {
  public:
   // Throws RunError naming the path when it cannot be created.
   TrajectoryWriter(const std::filesystem::path& path, const TrajectoryColumns& cols);
-  ~TrajectoryWriter();  // an unclosed writer removes its .part file
+  ~TrajectoryWriter() override;  // an unclosed writer removes its .part file
   TrajectoryWriter(const TrajectoryWriter&) = delete;
   TrajectoryWriter& operator=(const TrajectoryWriter&) = delete;
 
-  void write(const Sample& s);
+  void write(const Sample& s) override;
   // Flushes, closes and renames PATH.part to PATH. Throws RunError on any write failure.
-  void close();
-  const std::vector<std::string>& header() const { return header_; }
-  // True once a write has failed (disk full, file-size limit): close() will throw, so the run
-  // can stop instead of simulating on for nothing.
-  bool failed() const { return failed_.load(std::memory_order_relaxed); }
+  void close() override;
+  const std::vector<std::string>& header() const { return layout_.header(); }
+  // True once a write has failed (disk full, file-size limit): close() will throw.
+  bool failed() const override { return failed_.load(std::memory_order_relaxed); }
 
  private:
   static constexpr size_t kRowsPerBlock = 2048;
@@ -48,11 +75,9 @@ class TrajectoryWriter {
   void stop_writer();
 
   std::filesystem::path path_, part_;
-  TrajectoryColumns cols_;
-  std::vector<std::string> header_;
-  std::vector<int> extra_index_;  // engine extras kept (names not already in the header)
-  size_t width_ = 0;              // doubles per row
-  std::vector<double> block_;     // rows not yet handed to the writer thread
+  TrajectoryLayout layout_;
+  size_t width_ = 0;           // doubles per row
+  std::vector<double> block_;  // rows not yet handed to the writer thread
 
   std::FILE* file_ = nullptr;
   std::mutex mu_;
