@@ -5,7 +5,9 @@
 # noisy, delayed, lagged one on the UR5 in MuJoCo). Three robots side by side: the scenario's
 # own CGT controller (info["u_r_controller"]), a passive robot (u_r = 0) and a hand-written
 # policy that shares the load with the human: it estimates the human's push from the measured
-# force and adds a fraction of it, plus damping.
+# force and adds a fraction of it, plus damping. The synthetic human plays its half of the
+# scenario's CGT game, so it aims at the game's shared reference (between its 0.6 m and the
+# robot's 0.3 m), whatever the robot does.
 #
 #     PYTHONPATH=build/python /usr/bin/python3 examples/python/env_policy.py [OUT.png]
 
@@ -27,6 +29,7 @@ out = sys.argv[1] if len(sys.argv) > 1 else "env_policy.png"
 
 sc = phrisim.load(scenario, set={
     "sweep": {}, "controller.type": "cgt", "controller.alpha": 0.5, "sim.duration": 4,
+    "metrics.windows": [4],
     "human.noise": {"std": 2.0, "kind": "ou", "tau": 0.1}, "human.delay": 0.05,
     "human.lag": 0.05})
 env = phrisim.Env(sc)
