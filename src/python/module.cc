@@ -5,9 +5,13 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION
+#include <numpy/arrayobject.h>
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <mutex>
 #include <thread>
 
@@ -45,8 +49,7 @@ struct PyScenario {
   const ScenarioPoint& only_point(const char* what) const {
     if (file->points.size() != 1)
       throw py::value_error(std::string(what) + " takes one point; " + file->path + " has " +
-                            std::to_string(file->points.size()) +
-                            " (pick one: sc[i])");
+                            std::to_string(file->points.size()) + " (pick one: sc[i])");
     return file->points[0];
   }
 };
@@ -221,6 +224,8 @@ py::dict ioc(const std::string& csv, const PyScenario& sc) {
 }
 
 // phrisim.Env's C++ base: reset and step convert EnvCore's sample to Gymnasium's tuples.
+// step is the per-step hot path, so it builds its objects with the Python and NumPy C APIs
+// (interned keys, no temporary shape vectors): a UR5 step costs only a few microseconds.
 class PyEnv {
  public:
   explicit PyEnv(const PyScenario& sc) {
@@ -241,48 +246,78 @@ class PyEnv {
     return py::make_tuple(observation(), info());
   }
 
-  py::tuple step(const py::array_t<double, py::array::c_style | py::array::forcecast>& u_r) {
-    const int n = core_->dof();
-    if (u_r.size() != n)
-      throw py::value_error("step: u_r has " + std::to_string(u_r.size()) + " values, the " +
-                            "action space " + std::to_string(n));
-    std::copy(u_r.data(), u_r.data() + n, u_.data());
+  py::object step(py::handle u_r) {
+    read_action(u_r);
     EnvCore::StepResult r;
     {
       py::gil_scoped_release nogil;
       r = core_->step(u_);
     }
-    py::dict inf = info();
-    if (r.terminated) inf["reason"] = core_->reason();
-    return py::make_tuple(observation(), r.reward, r.terminated, r.truncated, inf);
+    py::object inf = info();
+    if (r.terminated) py::reinterpret_borrow<py::dict>(inf)["reason"] = core_->reason();
+    PyObject* t = PyTuple_New(5);
+    if (!t) throw py::error_already_set();
+    PyTuple_SET_ITEM(t, 0, observation().release().ptr());
+    PyTuple_SET_ITEM(t, 1, PyFloat_FromDouble(r.reward));
+    PyTuple_SET_ITEM(t, 2, py::bool_(r.terminated).release().ptr());
+    PyTuple_SET_ITEM(t, 3, py::bool_(r.truncated).release().ptr());
+    PyTuple_SET_ITEM(t, 4, inf.release().ptr());
+    return py::reinterpret_steal<py::object>(t);
   }
 
  private:
+  // The action into u_: a float64 contiguous array is read in place, anything else (a list,
+  // a scalar in 1 DOF, another dtype) through numpy's conversion.
+  void read_action(py::handle u_r) {
+    const int n = core_->dof();
+    PyObject* o = u_r.ptr();
+    if (PyArray_Check(o)) {
+      auto* a = reinterpret_cast<PyArrayObject*>(o);
+      if (PyArray_TYPE(a) == NPY_DOUBLE && PyArray_IS_C_CONTIGUOUS(a) && PyArray_SIZE(a) == n) {
+        std::memcpy(u_.data(), PyArray_DATA(a), sizeof(double) * static_cast<size_t>(n));
+        return;
+      }
+    }
+    const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(u_r);
+    if (!a) throw py::value_error("step: u_r must be a sequence of numbers");
+    if (a.size() != n)
+      throw py::value_error("step: u_r has " + std::to_string(a.size()) + " values, the " +
+                            "action space " + std::to_string(n));
+    std::copy(a.data(), a.data() + n, u_.data());
+  }
+
+  static py::object new_vector(const double* a, Eigen::Index na, const double* b = nullptr,
+                               Eigen::Index nb = 0) {
+    npy_intp size = na + nb;
+    PyObject* arr = PyArray_SimpleNew(1, &size, NPY_DOUBLE);
+    if (!arr) throw py::error_already_set();
+    auto* d = static_cast<double*>(PyArray_DATA(reinterpret_cast<PyArrayObject*>(arr)));
+    std::memcpy(d, a, sizeof(double) * static_cast<size_t>(na));
+    if (nb) std::memcpy(d + na, b, sizeof(double) * static_cast<size_t>(nb));
+    return py::reinterpret_steal<py::object>(arr);
+  }
+  static py::object new_vector(const Vec& v) { return new_vector(v.data(), v.size()); }
+
   // What the robot sees: z = [dx; v] and the measured force.
-  py::array_t<double> observation() const {
+  py::object observation() const {
     const Sample& s = core_->sample();
-    const Eigen::Index nz = s.z.size(), n = s.f_meas.size();
-    py::array_t<double> obs(nz + n);
-    double* o = obs.mutable_data();
-    std::copy(s.z.data(), s.z.data() + nz, o);
-    std::copy(s.f_meas.data(), s.f_meas.data() + n, o + nz);
-    return obs;
+    return new_vector(s.z.data(), s.z.size(), s.f_meas.data(), s.f_meas.size());
   }
 
-  py::dict info() const {
+  py::object info() const {
+    // Interned once, never freed (they may outlive the module's objects at exit).
+    static PyObject* const keys[] = {
+        PyUnicode_InternFromString("t"), PyUnicode_InternFromString("u_r_controller"),
+        PyUnicode_InternFromString("u_h"), PyUnicode_InternFromString("u_h_nominal")};
     const Sample& s = core_->sample();
-    py::dict d;
-    d["t"] = s.t;
-    d["u_r_controller"] = copy_of(s.u_r);
-    d["u_h"] = copy_of(s.u_h);
-    d["u_h_nominal"] = copy_of(s.u_h_nominal);
+    py::object d = py::reinterpret_steal<py::object>(PyDict_New());
+    if (!d) throw py::error_already_set();
+    const py::object values[] = {py::reinterpret_steal<py::object>(PyFloat_FromDouble(s.t)),
+                                 new_vector(s.u_r), new_vector(s.u_h), new_vector(s.u_h_nominal)};
+    for (size_t i = 0; i < 4; ++i)
+      if (!values[i] || PyDict_SetItem(d.ptr(), keys[i], values[i].ptr()) != 0)
+        throw py::error_already_set();
     return d;
-  }
-
-  static py::array_t<double> copy_of(const Vec& v) {
-    py::array_t<double> a(v.size());
-    std::copy(v.data(), v.data() + v.size(), a.mutable_data());
-    return a;
   }
 
   std::unique_ptr<EnvCore> core_;
@@ -317,6 +352,7 @@ std::pair<double, double> time_core_steps(const PyScenario& sc, long steps) {
 PYBIND11_MODULE(_phrisim, m) {
   using namespace phrisim;
   m.doc() = "phrisim's C++ side; use the `phrisim` package.";
+  if (_import_array() < 0) throw py::error_already_set();  // NumPy's C API (Env.step)
 
   // C++ errors as the package's exceptions (defined in phrisim/__init__.py, which parses the
   // location out of the CLI's message "FILE:LINE:COL: error: WHAT").
