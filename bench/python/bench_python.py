@@ -8,10 +8,11 @@
    a step (argument, observation, info dict, tuple). Goal: within 1.3x.
 2. phrisim.run_all on the Fig. 4 sweep (57 runs, serial, arrays in memory) against
    `phrisim run scenarios/paper/fig4.yaml -o DIR` (the CLI, files written). Goal: within 5 %.
-Wall times, interleaved repeats, medians; CPU times alongside (the machine may be loaded).
+Interleaved repeats, medians of wall and CPU times (CPU is the steadier on a loaded machine).
 """
 import argparse
 import os
+import resource
 import statistics
 import subprocess
 import tempfile
@@ -28,6 +29,16 @@ def timed(f):
     w, c = time.perf_counter(), time.process_time()
     f()
     return time.perf_counter() - w, time.process_time() - c
+
+
+def timed_child(cmd):
+    """Wall time and the child's CPU time (user + system) of a command."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    w = time.perf_counter()
+    subprocess.run(cmd, check=True, capture_output=True)
+    w = time.perf_counter() - w
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return w, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
 def env_steps(env, steps):
@@ -51,25 +62,25 @@ def main():
     py, cpp = [], []
     for _ in range(args.repeat):
         py.append(timed(lambda: env_steps(env, args.steps)))
-        cpp.append(_phrisim._time_core_steps(ur5, args.steps + 1))
-    per_py = statistics.median(w for w, _ in py) / args.steps * 1e6
-    per_cpp = statistics.median(w for w, _ in cpp) / (args.steps + 1) * 1e6
-    print(f"UR5 step: Env.step {per_py:.2f} us, C++ loop {per_cpp:.2f} us, "
-          f"ratio {per_py / per_cpp:.3f} (goal <= 1.3)")
+        cpp.append(_phrisim._time_core_steps(ur5, args.steps)[:2])
+    for i, what in enumerate(("wall", "CPU")):
+        per_py = statistics.median(t[i] for t in py) / args.steps * 1e6
+        per_cpp = statistics.median(t[i] for t in cpp) / args.steps * 1e6
+        print(f"UR5 step, {what}: Env.step {per_py:.2f} us, C++ loop {per_cpp:.2f} us, "
+              f"ratio {per_py / per_cpp:.3f} (goal <= 1.3)")
 
     fig4 = os.path.join(SOURCE, "scenarios", "paper", "fig4.yaml")
     cli_t, py_t = [], []
     with tempfile.TemporaryDirectory() as tmp:
         for i in range(args.repeat):
             out = os.path.join(tmp, f"cli{i}")
-            cli_t.append(timed(lambda: subprocess.run([BIN, "run", fig4, "-o", out], check=True,
-                                                      capture_output=True)))
+            cli_t.append(timed_child([BIN, "run", fig4, "-o", out]))
             py_t.append(timed(lambda: phrisim.run_all(phrisim.load(fig4))))
-    # The CLI's CPU time is the child's: process_time() does not see it.
-    cli_w = statistics.median(w for w, _ in cli_t)
-    py_w = statistics.median(w for w, _ in py_t)
-    print(f"Fig. 4 sweep: run_all {py_w:.3f} s, CLI {cli_w:.3f} s, ratio {py_w / cli_w:.3f} "
-          f"(goal <= 1.05); run_all CPU {statistics.median(c for _, c in py_t):.3f} s")
+    for i, what in enumerate(("wall", "CPU")):
+        cli_s = statistics.median(t[i] for t in cli_t)
+        py_s = statistics.median(t[i] for t in py_t)
+        print(f"Fig. 4 sweep, {what}: run_all {py_s:.3f} s, CLI {cli_s:.3f} s, "
+              f"ratio {py_s / cli_s:.3f} (goal <= 1.05)")
 
 
 if __name__ == "__main__":

@@ -12,8 +12,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <ctime>
 #include <mutex>
 #include <thread>
+#include <tuple>
 
 #include "common/error.h"
 #include "human_models/ioc.h"
@@ -306,15 +308,15 @@ class PyEnv {
 
   py::object info() const {
     // Interned once, never freed (they may outlive the module's objects at exit).
-    static PyObject* const keys[] = {
-        PyUnicode_InternFromString("t"), PyUnicode_InternFromString("u_r_controller"),
-        PyUnicode_InternFromString("u_h"), PyUnicode_InternFromString("u_h_nominal")};
+    static PyObject* const keys[] = {PyUnicode_InternFromString("t"),
+                                     PyUnicode_InternFromString("u_r_controller"),
+                                     PyUnicode_InternFromString("u_h")};
     const Sample& s = core_->sample();
     py::object d = py::reinterpret_steal<py::object>(PyDict_New());
     if (!d) throw py::error_already_set();
     const py::object values[] = {py::reinterpret_steal<py::object>(PyFloat_FromDouble(s.t)),
-                                 new_vector(s.u_r), new_vector(s.u_h), new_vector(s.u_h_nominal)};
-    for (size_t i = 0; i < 4; ++i)
+                                 new_vector(s.u_r), new_vector(s.u_h)};
+    for (size_t i = 0; i < 3; ++i)
       if (!values[i] || PyDict_SetItem(d.ptr(), keys[i], values[i].ptr()) != 0)
         throw py::error_already_set();
     return d;
@@ -325,8 +327,8 @@ class PyEnv {
 };
 
 // The benchmark's baseline: `steps` steps of EnvCore from C++, each with the controller's
-// own effort (what Env.step does minus Python). Returns (seconds taken, a checksum).
-std::pair<double, double> time_core_steps(const PyScenario& sc, long steps) {
+// own effort (what Env.step does minus Python). Returns (wall s, CPU s, a checksum).
+std::tuple<double, double, double> time_core_steps(const PyScenario& sc, long steps) {
   const ScenarioPoint& p = sc.only_point("_time_core_steps");
   py::gil_scoped_release nogil;
   std::shared_ptr<const MujocoScene> ur5;
@@ -336,14 +338,17 @@ std::pair<double, double> time_core_steps(const PyScenario& sc, long steps) {
   Vec u = Vec::Zero(core.dof());
   double obs_sum = 0;
   const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
   for (long k = 0; k < steps; ++k) {
     if (!core.running()) core.reset(std::nullopt);
     u = core.sample().u_r;
     const EnvCore::StepResult r = core.step(u);
     obs_sum += r.reward + core.sample().z(0) + core.sample().f_meas(0);
   }
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return {s, obs_sum};  // the sum keeps the loop's reads
+  const double cpu = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return {wall, cpu, obs_sum};  // the sum keeps the loop's reads
 }
 
 }  // namespace

@@ -32,7 +32,7 @@ def assert_reproduces(sc, r, observations, infos, stride=1):
         assert np.array_equal(bits(obs[:, i]), bits(tr[f"x_{i + 1}"]))
         assert np.array_equal(bits(obs[:, n + i]), bits(tr[f"v_{i + 1}"]))
         assert np.array_equal(bits(obs[:, 2 * n + i]), bits(tr[f"f_meas_{i + 1}"]))
-        for key, col in [("u_h", "uh_"), ("u_r_controller", "ur_"), ("u_h_nominal", "uh_nominal_")]:
+        for key, col in [("u_h", "uh_"), ("u_r_controller", "ur_")]:
             got = np.array([d[key][i] for d in info])
             assert np.array_equal(bits(got), bits(tr[f"{col}{i + 1}"])), key
     assert np.array_equal(bits([d["t"] for d in info]), bits(tr["t"]))

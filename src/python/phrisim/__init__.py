@@ -190,7 +190,7 @@ class Env(_phrisim._Env):
     reward: minus the robot's cost J_r (eq. 6) over the step (the sum over an episode is
         -J_r on [0, duration], as in summary.json).
     info: t, u_r_controller (what the scenario's controller would do now), u_h (the human's
-        effort over the step), u_h_nominal; "reason" when the episode terminated early.
+        effort over the step); "reason" when the episode terminated early.
     terminated: the run failed (divergence, a limit); truncated: t reached sim.duration.
 
     Env always steps (never the closed form): step(info["u_r_controller"]) throughout gives
