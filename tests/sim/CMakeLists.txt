@@ -1,4 +1,4 @@
-phrisim_test(test_sim test_linear_loop.cc test_metrics.cc test_trajectory_writer.cc)
+phrisim_test(test_sim test_linear_loop.cc test_metrics.cc test_trajectory_writer.cc test_stepper.cc)
 target_link_libraries(test_sim PRIVATE phrisim_sim)
 # task.ref_h_schedule end to end (policies, human, loops, runner).
 phrisim_test(test_ref_schedule test_ref_schedule.cc)
