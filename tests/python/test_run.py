@@ -19,6 +19,7 @@ CASES = [
     ("beyond/handover_schedule.yaml", ["sweep={}", "controller.type=switching"]),
     ("ur5/experiment.yaml", ["sweep={}", "sim.duration=0.5", "metrics.windows=[0.25, 0.5]",
                              "controller.type=lqr"]),
+    ("ur5/six_dof.yaml", ["sweep={}", "sim.duration=0.2", "metrics.windows=[0.2]"]),
 ]
 
 
