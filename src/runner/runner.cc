@@ -152,28 +152,6 @@ bool uses_arbitration(const Scenario& sc) {
   return c.switching || c.arbitration.enabled || !c.alpha_schedule.empty();
 }
 
-// One simulated point: the gains, the engine, the human and the loop, with the given sinks.
-struct Simulation {
-  Game game;
-  std::unique_ptr<RobotPolicy> policy;  // fixed gains, or gains that follow alpha / switch
-  ControllerGains robot;                // the gains at t = 0
-  std::unique_ptr<Engine> engine;
-  std::unique_ptr<Human> human;
-  bool closed_form = false;
-
-  Simulation(const Scenario& sc, const RunOptions& opt)
-      : game(scenario_game(sc)), policy(make_robot_policy(sc, game)), robot(policy->gains()) {
-    human = std::make_unique<Human>(sc.human, game, robot, sc.sim.dt);
-    engine = make_engine(sc, opt);
-    closed_form = policy->fixed() && sc.sim.engine == "linear" && human->is_ideal();
-  }
-
-  LoopResult run(const Scenario& sc, const LoopOutputs& out) {
-    return closed_form ? run_closed_form(sc, game, robot, *human, out)
-                       : run_stepped(sc, game, *policy, *human, *engine, out);
-  }
-};
-
 // Runs `f`, turning a RunError into an IoError: the video's failures (no OSMesa, a full disk)
 // are not the run's numbers.
 template <class F>
@@ -193,8 +171,19 @@ Vec shared_reference(const ControllerGains& g) {
 
 }  // namespace
 
+Simulation::Simulation(const Scenario& sc, const RunOptions& opt)
+    : game(scenario_game(sc)), policy(make_robot_policy(sc, game)), robot(policy->gains()) {
+  human = std::make_unique<Human>(sc.human, game, robot, sc.sim.dt);
+  engine = make_engine(sc, opt);
+  closed_form = !opt.stepped && policy->fixed() && sc.sim.engine == "linear" && human->is_ideal();
+}
+
+LoopResult Simulation::run(const Scenario& sc, const LoopOutputs& out) {
+  return closed_form ? run_closed_form(sc, game, robot, *human, out)
+                     : run_stepped(sc, game, *policy, *human, *engine, out);
+}
+
 PointOutcome run_point(const ScenarioPoint& point, const fs::path& dir, const RunOptions& opt) {
-  const Scenario& sc = point.scenario;
   const auto wall_start = std::chrono::steady_clock::now();
   ensure_directory(dir);
   // A point is complete when summary.json exists: remove an old one before anything else.
@@ -203,6 +192,25 @@ PointOutcome run_point(const ScenarioPoint& point, const fs::path& dir, const Ru
   fs::remove(dir / "video.mp4", ec);
   write_file_atomic(dir / "scenario.resolved.yaml", point.resolved_yaml());
 
+  PointOutcome outcome = simulate_point(
+      point, opt,
+      [&](const TrajectoryColumns& cols) {
+        return std::make_unique<TrajectoryWriter>(dir / "trajectory.csv", cols);
+      },
+      dir / "video.mp4");
+  // Machine-dependent figures live under "resources" (left out of identity comparisons).
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  outcome.summary["resources"] = {{"peak_rss_mb", peak_rss_mb()}, {"wall_s", wall}};
+  write_file_atomic(dir / "summary.json",
+                    outcome.summary.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
+  return outcome;
+}
+
+PointOutcome simulate_point(const ScenarioPoint& point, const RunOptions& opt,
+                            const TrajectorySinkFactory& open_trajectory,
+                            const fs::path& video_path) {
+  const Scenario& sc = point.scenario;
   PointOutcome outcome;
   outcome.folder = point.folder;
   json summary;
@@ -223,7 +231,7 @@ PointOutcome run_point(const ScenarioPoint& point, const fs::path& dir, const Ru
     cols.alpha_active = uses_arbitration(sc);
     cols.ref_h = !sc.task.ref_h_schedule.empty();
     cols.engine_extras = sim.engine->extra_columns();
-    TrajectoryWriter traj(dir / "trajectory.csv", cols);
+    const std::unique_ptr<TrajectorySink> traj = open_trajectory(cols);
     std::unique_ptr<VideoRecorder> video;
     LoopOutputs out;
     // The loop stops on a signal (opt.stop) or, with -1, once the trajectory cannot be written
@@ -231,15 +239,15 @@ PointOutcome run_point(const ScenarioPoint& point, const fs::path& dir, const Ru
     std::atomic<int> stop{0};
     out.stop = &stop;
     out.on_output = [&](const Sample& s) {
-      traj.write(s);
-      if (traj.failed())
+      traj->write(s);
+      if (traj->failed())
         stop = -1;
       else if (opt.stop && opt.stop->load(std::memory_order_relaxed) != 0)
         stop = opt.stop->load();
     };
-    if (opt.video || sc.video.enabled) {
+    if (!video_path.empty() && (opt.video || sc.video.enabled)) {
       video = as_io_failure([&] {
-        return std::make_unique<VideoRecorder>(sc.video, sc, dir / "video.mp4",
+        return std::make_unique<VideoRecorder>(sc.video, sc, video_path,
                                                shared_reference(sim.robot));
       });
       out.frame_times = VideoRecorder::frame_times(sc.sim.duration, sc.video.fps);
@@ -250,7 +258,7 @@ PointOutcome run_point(const ScenarioPoint& point, const fs::path& dir, const Ru
     }
     const LoopResult r = sim.run(sc, out);
     t_reached = r.t_end;
-    traj.close();
+    traj->close();
     if (video) as_io_failure([&] { video->finish(); });
     summary["status"] = r.ok ? "ok" : r.interrupted ? "interrupted" : "failed";
     if (!r.ok) summary["reason"] = r.reason;
@@ -286,13 +294,7 @@ PointOutcome run_point(const ScenarioPoint& point, const fs::path& dir, const Ru
     outcome.ok = false;
     outcome.reason = e.what();
   }
-  // Machine-dependent figures live under "resources" (left out of identity comparisons).
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  summary["resources"] = {{"peak_rss_mb", peak_rss_mb()}, {"wall_s", wall}};
-  outcome.summary = summary;
-  write_file_atomic(dir / "summary.json",
-                    summary.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
+  outcome.summary = std::move(summary);
   return outcome;
 }
 
