@@ -123,10 +123,10 @@ BatchResult run_batch(const std::vector<LoadedScenario>& files, const BatchOptio
   ensure_directory(root);
   // One writer per folder: a second batch on it fails (shards sharing a folder lock their own
   // name, and each touches only its points).
-  const DirLock lock(root, opt.shard.active() ? ".phrisim-shard-" + std::to_string(opt.shard.index) +
-                                                    "-of-" + std::to_string(opt.shard.count) +
-                                                    ".lock"
-                                              : std::string(".phrisim.lock"));
+  const DirLock lock(root, opt.shard.active()
+                               ? ".phrisim-shard-" + std::to_string(opt.shard.index) + "-of-" +
+                                     std::to_string(opt.shard.count) + ".lock"
+                               : std::string(".phrisim.lock"));
   std::vector<std::pair<std::string, std::string>> names;
   for (const LoadedScenario& f : files) names.emplace_back(f.name, f.path);
   claim_names(root, names);  // refuses a name whose results here came from another file
@@ -145,7 +145,8 @@ BatchResult run_batch(const std::vector<LoadedScenario>& files, const BatchOptio
       ensure_directory(dir);
       // An unsharded batch owns the file's folder: earlier points not of this sweep (or, without
       // --resume, all earlier points) go before anything runs, index.csv first.
-      if (!opt.shard.active()) prepare_output_dir(dir, files[f].path, folders_of(files[f]), opt.resume);
+      if (!opt.shard.active())
+        prepare_output_dir(dir, files[f].path, folders_of(files[f]), opt.resume);
     }
     for (size_t i = 0; i < files[f].points.size(); ++i, ++global) {
       if (!opt.shard.owns(global)) continue;
@@ -156,8 +157,7 @@ BatchResult run_batch(const std::vector<LoadedScenario>& files, const BatchOptio
       remove_tree(job.tmp_dir);  // left by a killed batch
       remove_tree(point_old_dir(job.final_dir));
       if (opt.resume) {
-        if (auto o =
-                read_complete_point(job.final_dir, records[f].points[i])) {
+        if (auto o = read_complete_point(job.final_dir, records[f].points[i])) {
           ++result.skipped;
           if (!o->ok) ++result.failed;
           outcomes[f][i] = std::move(*o);

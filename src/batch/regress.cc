@@ -87,7 +87,8 @@ Trajectory read_trajectory(const fs::path& csv, size_t stride_or_zero) {
   if (!in.next(line)) return t;
   t.columns = split(line);
   t.total_rows = rows;
-  const size_t stride = stride_or_zero ? stride_or_zero : std::max<size_t>(1, rows / kTargetSamples);
+  const size_t stride =
+      stride_or_zero ? stride_or_zero : std::max<size_t>(1, rows / kTargetSamples);
   size_t r = 0;
   while (in.next(line)) {
     if (line.empty()) continue;
@@ -213,7 +214,8 @@ void check_tolerances(const json& golden, const fs::path& path) {
       const json& v = t[key];
       if (!v.is_number() || !(v.get<double>() >= 0 && v.get<double>() <= 1))
         throw InputError(path.string() + ": error: tolerance " + field + "." + key + " = " +
-                         v.dump() + " (expected a number in [0, 1]: above 1 almost anything passes)");
+                         v.dump() +
+                         " (expected a number in [0, 1]: above 1 almost anything passes)");
     }
 }
 

@@ -14,6 +14,7 @@
 #include <cstring>
 #include <iostream>
 #include <optional>
+#include <set>
 
 #include "batch/batch.h"
 #include "batch/regress.h"
@@ -128,8 +129,8 @@ void print_controller_text(const nlohmann::ordered_json& c) {
         }
         text += "[";
         for (size_t j = 0; j < row.size(); ++j)
-          text += (j ? ", " : "") + (row[j].is_number() ? fmt_double(row[j].get<double>())
-                                                        : row[j].dump());
+          text += (j ? ", " : "") +
+                  (row[j].is_number() ? fmt_double(row[j].get<double>()) : row[j].dump());
         text += "]";
       }
       text += "]";
@@ -167,6 +168,11 @@ int cmd_validate(const std::vector<std::string>& files) {
   for (const auto& f : files) {
     try {
       const LoadedScenario sc = load_scenario(f);
+      // The files a scenario reads are part of it: an IOC fit that would not load at `run`.
+      std::set<std::string> fits;
+      for (const ScenarioPoint& p : sc.points)
+        if (!p.scenario.human.fit.empty() && fits.insert(p.scenario.human.fit).second)
+          (void)read_ioc_fit(p.scenario.human.fit);
       std::printf("%s: ok (%zu point%s)\n", f.c_str(), sc.points.size(),
                   sc.points.size() == 1 ? "" : "s");
     } catch (const InputError& e) {
@@ -198,7 +204,8 @@ int cmd_ioc(const std::string& csv, const std::string& scenario, const std::stri
 
 bool has_mp4_extension(const fs::path& p) {
   std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return ext == ".mp4";
 }
 
@@ -209,17 +216,18 @@ int cmd_render(const std::string& file, const std::string& out,
     throw InputError("render -o " + out +
                      ": error: the video is H.264 in MP4 (expected a file name ending in .mp4)");
   if (!snapshot_png.empty() && !snapshot_t)
-    throw InputError("render --snapshot-file: error: needs --snapshot T (the time in s of the "
-                     "frame to save)");
+    throw InputError(
+        "render --snapshot-file: error: needs --snapshot T (the time in s of the "
+        "frame to save)");
   const LoadedScenario sc = load_scenario(file, sets);
   if (sc.points.size() != 1)
     throw InputError(file + ": error: render takes one point, the file's sweep has " +
                      std::to_string(sc.points.size()) + " (pin it with --set sweep={})");
   const double duration = sc.points[0].scenario.sim.duration;
   if (snapshot_t && !(std::isfinite(*snapshot_t) && *snapshot_t >= 0 && *snapshot_t <= duration))
-    throw InputError("render --snapshot: error: time " + fmt_double(*snapshot_t) +
-                     " s is outside the run (expected 0 <= T <= sim.duration = " +
-                     fmt_double(duration) + " s)");
+    throw InputError(
+        "render --snapshot: error: time " + fmt_double(*snapshot_t) +
+        " s is outside the run (expected 0 <= T <= sim.duration = " + fmt_double(duration) + " s)");
   std::string png = snapshot_png;
   if (png.empty() && snapshot_t) png = fs::path(out).replace_extension(".png").string();
   if (!png.empty() && fs::path(png).lexically_normal() == fs::path(out).lexically_normal())

@@ -33,8 +33,8 @@ std::string kind_of(mode_t m) {
 // Six random characters: the temporary's name cannot be guessed (and so cannot be planted).
 std::string random_suffix() {
   static const char kChars[] = "abcdefghijklmnopqrstuvwxyz0123456789";
-  thread_local std::mt19937_64 gen{std::random_device{}() ^
-                                   static_cast<uint64_t>(::getpid()) << 32};
+  thread_local std::mt19937_64 gen{std::random_device{}() ^ static_cast<uint64_t>(::getpid())
+                                                                << 32};
   std::string s(6, 'x');
   for (char& c : s) c = kChars[gen() % (sizeof kChars - 1)];
   return s;
@@ -43,11 +43,11 @@ std::string random_suffix() {
 }  // namespace
 
 void check_output_target(const fs::path& target) {
-  struct stat st{};
+  struct stat st {};
   if (::lstat(target.c_str(), &st) != 0) return;  // a missing name (or unreadable: open says)
   if (!S_ISREG(st.st_mode))
     throw IoError("refusing to write " + target.string() + ": it is " + kind_of(st.st_mode) +
-                   " (phrisim replaces only regular files)");
+                  " (phrisim replaces only regular files)");
 }
 
 AtomicFile::AtomicFile(const fs::path& target) : target_(target) {

@@ -384,7 +384,7 @@ PYBIND11_MODULE(_phrisim, m) {
                              })
       .def_property_readonly(
           "resolved_yaml",
-          [](const PyScenario& s) { return s.only_point("resolved_yaml").resolved_yaml; })
+          [](const PyScenario& s) { return s.only_point("resolved_yaml").resolved_yaml(); })
       .def_property_readonly("dof",
                              [](const PyScenario& s) { return s.file->points[0].scenario.dof(); })
       .def_property_readonly(

@@ -22,7 +22,7 @@ constexpr std::uintmax_t kMarkerMaxBytes = 64u << 20;  // 100k folders take abou
 // The marker's JSON, or null when it is missing, too large or not JSON (then it is ignored:
 // phrisim rewrites it, it never trusts it for more than which folders to clear).
 json read_marker(const fs::path& path) {
-  struct stat st{};
+  struct stat st {};
   if (::lstat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode) ||
       static_cast<std::uintmax_t>(st.st_size) > kMarkerMaxBytes)
     return nullptr;
@@ -154,11 +154,10 @@ void claim_names(const fs::path& root,
     const std::string source = canonical_source(source_file);
     if (names.contains(name) && names[name].is_string() &&
         another_existing_file(names[name].get<std::string>(), source))
-      throw InputError(source_file + ": error: " + (root / name).string() +
-                       " holds the results of " + names[name].get<std::string>() +
-                       ", another file with the same name '" + name +
-                       "' (choose another `name` or output folder, or remove " +
-                       (root / name).string() + ")");
+      throw InputError(
+          source_file + ": error: " + (root / name).string() + " holds the results of " +
+          names[name].get<std::string>() + ", another file with the same name '" + name +
+          "' (choose another `name` or output folder, or remove " + (root / name).string() + ")");
     names[name] = source;
   }
   write_file_atomic(root / kNamesMarker, names.dump(1) + "\n");

@@ -284,7 +284,7 @@ PointOutcome simulate_point(const ScenarioPoint& point, const RunOptions& opt,
     outcome.interrupted = r.interrupted;
     outcome.reason = r.reason;
   } catch (const InputError&) {
-    throw;  // a bad scenario, not a failed point
+    throw;                             // a bad scenario, not a failed point
   } catch (const std::exception& e) {  // RunError, and any numerical routine's own exception
     summary["status"] = "failed";
     summary["reason"] = e.what();

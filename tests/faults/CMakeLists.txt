@@ -24,3 +24,10 @@ if(PHRISIM_SANITIZE)
 endif()
 target_link_libraries(test_reliability PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_reliability phrisim)
+
+# The adversarial pass of docs/hardening.md (about 300 hostile attempts over the whole CLI):
+# Release only (label slow), a few minutes.
+add_test(NAME adversarial_cli
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/adversarial.py $<TARGET_FILE:phrisim>
+                 ${CMAKE_SOURCE_DIR}/scenarios ${CMAKE_CURRENT_BINARY_DIR}/adversarial)
+set_tests_properties(adversarial_cli PROPERTIES TIMEOUT 1200 LABELS slow)

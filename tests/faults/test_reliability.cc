@@ -12,9 +12,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <functional>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -150,7 +150,7 @@ TEST_F(Reliability, DeviceNodesAreRefusedAndStayDevices) {
     EXPECT_NE(r.code, 0) << args[0] << ": " << r.err;
     EXPECT_NE(r.err.find("error:"), std::string::npos) << r.err;
   }
-  struct stat st{};
+  struct stat st {};
   ASSERT_EQ(::lstat("/dev/full", &st), 0);
   EXPECT_TRUE(S_ISCHR(st.st_mode));
   ASSERT_EQ(::lstat((dir_ / "fifo.mp4").c_str(), &st), 0);
@@ -230,11 +230,13 @@ TEST_F(Reliability, ARerunLeavesExactlyItsOwnPointFolders) {
 // --- Resume that notices every change ---------------------------------------------------------
 
 TEST_F(Reliability, ResumeRedoesAPointWhoseFitFileChanged) {
-  const fs::path src = fs::path(PHRISIM_SOURCE_DIR) / "scenarios" / "ur5" / "experiment_ioc_fit.yaml";
+  const fs::path src =
+      fs::path(PHRISIM_SOURCE_DIR) / "scenarios" / "ur5" / "experiment_ioc_fit.yaml";
   if (!fs::exists(src)) GTEST_SKIP() << "no shipped fit file at " << src;
   const fs::path fit = dir_ / "fit.yaml";
   fs::copy_file(src, fit);
-  const fs::path sc = scenario("ioc.yaml", "ioc_resume", 0.2, "human: {model: ioc, fit: fit.yaml}\n");
+  const fs::path sc =
+      scenario("ioc.yaml", "ioc_resume", 0.2, "human: {model: ioc, fit: fit.yaml}\n");
   const fs::path root = dir_ / "res";
   ASSERT_EQ(run({"batch", sc.string(), "-o", root.string()}).code, 0);
   const Proc same = run({"batch", sc.string(), "-o", root.string(), "--resume"});
@@ -249,7 +251,8 @@ TEST_F(Reliability, ResumeRedoesAPointWhoseFitFileChanged) {
 // Seconds from `sig` to the exit of a process that is busy in a long phase.
 double stop_delay(Reliability* t, pid_t pid, int sig, const std::function<bool()>& busy) {
   const auto deadline = Clock::now() + std::chrono::seconds(60);
-  while (!busy() && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  while (!busy() && Clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const auto sent = Clock::now();
   ::kill(pid, sig);
@@ -266,11 +269,12 @@ constexpr double kPromptStop = 0.5;
 TEST_F(Reliability, SigintInsideAClosedFormVideoStopsPromptly) {
   // Closed form (ideal human, fixed gains): the trajectory is written at once, then the frames of
   // a long video are rendered one by one.
-  const fs::path file = write("v2.yaml",
-                              "name: video_stop\ncontroller: {type: cgt, alpha: 0.5}\n"
-                              "sim: {engine: linear, duration: 100000, dt: 0.001, output_dt: 100000}\n"
-                              "metrics: {windows: [100000]}\n"
-                              "video: {width: 64, height: 48}\n");
+  const fs::path file =
+      write("v2.yaml",
+            "name: video_stop\ncontroller: {type: cgt, alpha: 0.5}\n"
+            "sim: {engine: linear, duration: 100000, dt: 0.001, output_dt: 100000}\n"
+            "metrics: {windows: [100000]}\n"
+            "video: {width: 64, height: 48}\n");
   const fs::path out = dir_ / "v.mp4";
   const pid_t pid = start({"render", file.string(), "-o", out.string()});
   const double delay = stop_delay(this, pid, SIGINT, [&] {
@@ -284,7 +288,8 @@ TEST_F(Reliability, SigintInsideAClosedFormVideoStopsPromptly) {
 }
 
 TEST_F(Reliability, SigpipeOnProgressDoesNotStopTheBatch) {
-  const fs::path sc = scenario("p.yaml", "piped", 0.5, "sweep: {controller.alpha: [0.2, 0.4, 0.6, 0.8]}\n");
+  const fs::path sc =
+      scenario("p.yaml", "piped", 0.5, "sweep: {controller.alpha: [0.2, 0.4, 0.6, 0.8]}\n");
   const fs::path root = dir_ / "res";
   const std::string cmd = "CI=1 '" PHRISIM_BIN "' batch '" + sc.string() + "' -o '" +
                           root.string() + "' 2>&1 | head -c 1 >/dev/null";
@@ -304,9 +309,9 @@ TEST_F(Reliability, SigpipeOnProgressDoesNotStopTheBatch) {
 
 TEST_F(Reliability, StdoutOnDevFullOrClosedIsExitOne) {
   const fs::path sc = scenario("a.yaml", "stdout");
-  for (const std::vector<std::string>& args :
-       {std::vector<std::string>{"gains", sc.string()}, std::vector<std::string>{"validate", sc.string()},
-        std::vector<std::string>{"model", "export"}}) {
+  for (const std::vector<std::string>& args : {std::vector<std::string>{"gains", sc.string()},
+                                               std::vector<std::string>{"validate", sc.string()},
+                                               std::vector<std::string>{"model", "export"}}) {
     const Proc r = run(args, "/dev/full");
     EXPECT_EQ(r.code, 1) << args[0] << ": " << r.err;
     EXPECT_NE(r.err.find("standard output"), std::string::npos) << r.err;
@@ -321,9 +326,7 @@ TEST_F(Reliability, StdoutOnDevFullOrClosedIsExitOne) {
 TEST_F(Reliability, EndlessAndSparseIocInputsStayUnder64MB) {
   const fs::path sc = scenario("a.yaml", "ioc_input");
   const fs::path sparse = dir_ / "sparse.csv";
-  {
-    std::ofstream f(sparse);
-  }
+  { std::ofstream f(sparse); }
   fs::resize_file(sparse, fs::file_size(sparse) + (uintmax_t{2} << 30));  // 2 GB of holes
   for (const std::string& input : {std::string("/dev/zero"), sparse.string()}) {
     const Proc r = run({"ioc", input, "--scenario", sc.string()});

@@ -208,7 +208,7 @@ TEST(ScenarioSimAxes, DefaultsFollowTheDofAndErrorsPointAtTheValue) {
                "t.yaml:1:22: error: ", "sim.axes [x] contradicts sim.axis: y");
   // The resolved YAML reproduces the axes.
   const LoadedScenario l = text("plant: {dof: 2}\nsim: {axes: [y, rx]}\n");
-  const std::string& yaml = l.points.at(0).resolved_yaml;
+  const std::string& yaml = l.points.at(0).resolved_yaml();
   EXPECT_NE(yaml.find("axes: [y, rx]"), std::string::npos) << yaml;
   EXPECT_EQ(one(yaml).sim.axes, (V{"y", "rx"}));
 }
@@ -613,7 +613,7 @@ TEST(ScenarioResolved, AwkwardDoublesRoundTrip) {
 }
 
 TEST(ScenarioResolved, ContainsEveryKeyAndTheSeeds) {
-  const std::string y = text("name: a\n").points.at(0).resolved_yaml;
+  const std::string y = text("name: a\n").points.at(0).resolved_yaml();
   for (const char* key : {"plant:", "dof:", "task:", "weights:", "Rhr:", "controller:",
                           "switching:", "human:", "noise: {std: 0, kind: white, tau: 0.1, seed: 1}",
                           "saturation: .inf", "sim:", "output_dt:", "sensor:", "seed: 2}",
