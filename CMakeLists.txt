@@ -57,7 +57,7 @@ endfunction()
 set(PHRISIM_DATA_SOURCE_DIR "${CMAKE_SOURCE_DIR}")
 set(PHRISIM_DATA_INSTALL_DIR "${CMAKE_INSTALL_FULL_DATADIR}/phrisim")
 
-foreach(room common controllers human_models scenario sim sim/mujoco render runner batch cli)
+foreach(room common controllers human_models io scenario sim sim/mujoco render runner batch cli)
   if(EXISTS "${CMAKE_SOURCE_DIR}/src/${room}/CMakeLists.txt")
     add_subdirectory(src/${room})
   endif()

@@ -10,6 +10,8 @@
 #include "common/numfmt.h"
 #include "human_models/human.h"
 #include "human_models/ioc.h"
+#include "io/ioc_csv.h"
+#include "runner/from_scenario.h"
 
 namespace phrisim {
 namespace {

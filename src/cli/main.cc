@@ -13,9 +13,10 @@
 #include "batch/regress.h"
 #include "common/error.h"
 #include "common/numfmt.h"
-#include "human_models/ioc.h"
+#include "runner/from_scenario.h"
 #include "runner/runner.h"
 #include "runner/stop_signals.h"
+#include "scenario/ioc_fit_file.h"
 #include "sim/mujoco/mujoco_scene.h"
 
 namespace phrisim {

@@ -1,4 +1,5 @@
-add_library(phrisim_controllers care.cc game.cc controllers.cc costs.cc)
+# Role arbitration (gain tables, time-varying alpha, switching) is part of the room.
+add_library(phrisim_controllers care.cc game.cc controllers.cc costs.cc gain_table.cc arbitration.cc)
 target_include_directories(phrisim_controllers PUBLIC ${CMAKE_SOURCE_DIR}/src)
 # SLICOT (Fortran) is linked directly; libslicot.so already depends on libgfortran, BLAS and
 # LAPACK, but a static SLICOT would not, so name them explicitly.
@@ -6,4 +7,3 @@ target_link_libraries(phrisim_controllers
   PUBLIC phrisim_common Eigen3::Eigen
   PRIVATE ${SLICOT_LIBRARY} PkgConfig::LAPACKE LAPACK::LAPACK gfortran)
 phrisim_warnings(phrisim_controllers)
-include(arbitration.cmake OPTIONAL)

@@ -275,12 +275,10 @@ AlphaSource alpha_source(const ControllerSpec& c, const Game& g, double dt,
   return AlphaSource::constant(c.alpha);
 }
 
-std::unique_ptr<RobotPolicy> make_robot_policy(const Scenario& sc, const Game& g,
+std::unique_ptr<RobotPolicy> make_robot_policy(const ControllerSpec& c, const Game& g, double dt,
+                                               const std::vector<Vec>& later_ref_h,
                                                const GainTableOptions& opt) {
-  const ControllerSpec& c = sc.controller;
-  std::vector<Vec> later_ref_h;
-  for (const auto& entry : sc.task.ref_h_schedule) later_ref_h.push_back(entry.second);
-  AlphaSource src = alpha_source(c, g, sc.sim.dt, later_ref_h);
+  AlphaSource src = alpha_source(c, g, dt, later_ref_h);
   if (src.is_constant()) {
     const double a = src.initial();
     const ControllerType type = !c.switching                   ? c.type

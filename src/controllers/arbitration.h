@@ -7,9 +7,9 @@
 #include <utility>
 #include <vector>
 
+#include "controllers/controller_spec.h"
 #include "controllers/gain_table.h"
 #include "controllers/robot_policy.h"
-#include "scenario/scenario.h"
 
 namespace phrisim {
 
@@ -69,7 +69,7 @@ class ArbitratedPolicy : public RobotPolicy {
   bool gains_changed() const override { return changed_; }
   void set_references(const Vec& ref_h, const Vec& ref_r) override;
   double alpha() const override { return gains_.alpha; }
-  int active() const override { return static_cast<int>(table_.type()); }
+  ControllerType active() const override { return table_.type(); }
   bool fixed() const override { return false; }
   const GainTable& table() const { return table_; }
 
@@ -96,7 +96,7 @@ class SwitchingPolicy : public RobotPolicy {
   // Both games' set-points follow, the blended-out controller's too.
   void set_references(const Vec& ref_h, const Vec& ref_r) override;
   double alpha() const override { return gains_.alpha; }
-  int active() const override { return static_cast<int>(active_type()); }
+  ControllerType active() const override { return active_type(); }
   std::vector<SwitchEvent> switches() const override { return switches_; }
   bool fixed() const override { return false; }
   // The weight of the previous controller in the robot's effort now.
@@ -123,7 +123,7 @@ class SwitchingPolicy : public RobotPolicy {
   bool changed_ = false;
 };
 
-// The alpha source a scenario's controller block describes (dt: sim.dt, for the force law;
+// The alpha source a controller block describes (dt: sim.dt, for the force law;
 // later_ref_h: the targets of task.ref_h_schedule). Throws InputError for an unknown law.
 AlphaSource alpha_source(const ControllerSpec& c, const Game& g, double dt,
                          const std::vector<Vec>& later_ref_h = {});
@@ -131,7 +131,10 @@ AlphaSource alpha_source(const ControllerSpec& c, const Game& g, double dt,
 // FixedPolicy when alpha never changes (a number, a constant schedule, a law that cannot move)
 // -- for switching, the controller the threshold picks at t = 0 -- else ArbitratedPolicy or
 // SwitchingPolicy. Throws RunError when a controller (or a gain-table node) cannot be solved.
-std::unique_ptr<RobotPolicy> make_robot_policy(const Scenario& sc, const Game& g,
+// dt: sim.dt (the force law's step); later_ref_h: the targets of task.ref_h_schedule. The
+// whole-scenario form is runner/from_scenario.h's make_robot_policy(sc, g).
+std::unique_ptr<RobotPolicy> make_robot_policy(const ControllerSpec& c, const Game& g, double dt,
+                                               const std::vector<Vec>& later_ref_h = {},
                                                const GainTableOptions& opt = {});
 
 }  // namespace phrisim

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "common/numfmt.h"
 #include "controllers/fortran.h"
 
 namespace phrisim {
@@ -15,14 +16,6 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 // Symmetry and semi-definiteness are checked relative to the matrix norm: hand-written weights
 // are exactly symmetric, computed ones (Q + K'RK) to rounding.
 constexpr double kSymmetryTol = 1e-10;
-
-std::string dims(const Mat& M) { return std::to_string(M.rows()) + "x" + std::to_string(M.cols()); }
-
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
-}
 
 // In place, exactly symmetric (0.5 * (P + P') assigned to P itself would alias).
 void symmetrize(Mat& P) {
@@ -55,7 +48,7 @@ std::string validate(const Mat& A, const Mat& B, const Mat& Q, const Mat& R) {
   const double qmax = eq.eigenvalues().cwiseAbs().maxCoeff();
   if (eq.eigenvalues().minCoeff() < -kSymmetryTol * qmax)
     return "Q must be positive semi-definite (smallest eigenvalue " +
-           num(eq.eigenvalues().minCoeff()) + ")";
+           fmt_short(eq.eigenvalues().minCoeff()) + ")";
   const Eigen::LLT<Mat> llt(0.5 * (R + R.transpose()));
   if (llt.info() != Eigen::Success) return "R must be positive definite";
   return {};
@@ -204,14 +197,14 @@ void finish(const CareProblem& pb, CareResult& r, const CareOptions& opt) {
   if (!r.stabilising) {
     r.status = SolveStatus::not_stabilising;
     // The margin scales with ||A - B K||: an eigenvalue within rounding of the axis does not count.
-    r.message = r.method + ": A - B K has an eigenvalue with real part " + num(re) +
-                " (not left of -1e3 eps ||A - B K|| = " + num(-1e3 * kEps * Acl.norm()) +
+    r.message = r.method + ": A - B K has an eigenvalue with real part " + fmt_short(re) +
+                " (not left of -1e3 eps ||A - B K|| = " + fmt_short(-1e3 * kEps * Acl.norm()) +
                 "): (A, B) is not stabilisable, (Q, A) not detectable, or the problem is too "
                 "badly scaled";
   } else if (!(r.residual <= opt.residual_tol)) {
     r.status = SolveStatus::inaccurate;
-    r.message = r.method + ": relative residual " + num(r.residual) + " above tolerance " +
-                num(opt.residual_tol);
+    r.message = r.method + ": relative residual " + fmt_short(r.residual) + " above tolerance " +
+                fmt_short(opt.residual_tol);
   } else {
     r.status = SolveStatus::ok;
     r.message.clear();
@@ -372,7 +365,7 @@ CareResult schur_newton(const CareProblem& pb, const CareOptions& opt) {
   if (!(rcond > 10 * n * kEps))
     return failed(method, SolveStatus::not_stabilising,
                   "the stable invariant subspace is not a graph (U11 singular, rcond " +
-                      num(rcond) + "): (A, B) not stabilisable or (Q, A) not detectable");
+                      fmt_short(rcond) + "): (A, B) not stabilisable or (Q, A) not detectable");
   const Mat Phat = lu.solve(U.bottomLeftCorner(n, n).transpose()).transpose();
   CareResult r;
   r.method = "schur";
@@ -418,7 +411,7 @@ CareResult slicot_sb02od(const CareProblem& pb, const CareOptions& opt) {
                     "stabilisable or (Q, A) not detectable");
     case 6:
       return failed(method, SolveStatus::not_stabilising,
-                    "singular U11 (rcond " + num(rcond) +
+                    "singular U11 (rcond " + fmt_short(rcond) +
                         "): (A, B) not stabilisable or (Q, A) not detectable");
     default:
       return failed(method, SolveStatus::invalid_input,

@@ -6,18 +6,12 @@
 #include <limits>
 #include <stdexcept>
 
+#include "common/numfmt.h"
+
 namespace phrisim {
 namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
-
-std::string dims(const Mat& M) { return std::to_string(M.rows()) + "x" + std::to_string(M.cols()); }
-
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
-}
 
 Mat or_zero(const Mat& M, Eigen::Index rows, Eigen::Index cols) {
   return M.size() == 0 ? Mat::Zero(rows, cols) : M;
@@ -43,7 +37,7 @@ struct GameData {
 GameData prepare(const Game& g, double alpha) {
   GameData d;
   if (!(alpha > 0 && alpha < 1)) {
-    d.error = "alpha must be in (0, 1) (got " + num(alpha) + ")";
+    d.error = "alpha must be in (0, 1) (got " + fmt_short(alpha) + ")";
     return d;
   }
   const auto ns = g.A.rows();
@@ -345,7 +339,7 @@ ControllerGains solve_ncgt(const Game& g, double alpha, const NcgtOptions& opt) 
     if (iteration_failure.empty() && e.rel.max() > kSwitchToNewton)
       iteration_failure = "Riccati iteration reached its cap of " +
                           std::to_string(opt.max_iterations) + " iterations at residual " +
-                          num(e.rel.max());
+                          fmt_short(e.rel.max());
   }
 
   // 2) Newton on the coupled equations (damped by step halving so the residual decreases).
@@ -371,7 +365,7 @@ ControllerGains solve_ncgt(const Game& g, double alpha, const NcgtOptions& opt) 
     }
     if (!improved) {
       if (e.rel.max() > opt.residual_tol)
-        newton_failure = "Newton: no decrease of the residual (" + num(e.rel.max()) + ")";
+        newton_failure = "Newton: no decrease of the residual (" + fmt_short(e.rel.max()) + ")";
       break;
     }
   }
@@ -390,14 +384,14 @@ ControllerGains solve_ncgt(const Game& g, double alpha, const NcgtOptions& opt) 
   fill_closed_loop(d, c);
   if (!(c.residual <= opt.residual_tol)) {
     c.status = SolveStatus::no_convergence;
-    c.message = "coupled AREs not solved: relative residual " + num(c.residual) + " > " +
-                num(opt.residual_tol);
+    c.message = "coupled AREs not solved: relative residual " + fmt_short(c.residual) + " > " +
+                fmt_short(opt.residual_tol);
     if (!iteration_failure.empty()) c.message += "; " + iteration_failure;
     if (!newton_failure.empty()) c.message += "; " + newton_failure;
   } else if (!is_hurwitz(c.A_cl)) {
     c.status = SolveStatus::not_stabilising;
     c.message = "the Nash solution found does not give a Hurwitz A_cl (largest real part " +
-                num(c.eig_closed_loop.real().maxCoeff()) + ")";
+                fmt_short(c.eig_closed_loop.real().maxCoeff()) + ")";
   } else {
     c.status = SolveStatus::ok;
   }

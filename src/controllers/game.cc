@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "common/numfmt.h"
+
 namespace phrisim {
 namespace {
-
-std::string dims(const Mat& M) { return std::to_string(M.rows()) + "x" + std::to_string(M.cols()); }
 
 void require_size(const Mat& M, Eigen::Index rows, Eigen::Index cols, const std::string& name) {
   if (M.rows() != rows || M.cols() != cols)
@@ -32,6 +32,12 @@ const char* to_string(ControllerType t) {
       return "ncgt";
   }
   return "unknown";
+}
+
+std::optional<ControllerType> controller_type_from_string(std::string_view s) {
+  for (ControllerType t : {ControllerType::cgt, ControllerType::lqr, ControllerType::ncgt})
+    if (s == to_string(t)) return t;
+  return std::nullopt;
 }
 
 PlantStateSpace plant_state_space(const Plant& plant) {

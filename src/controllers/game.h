@@ -1,6 +1,8 @@
 // The differential game of math.md: plant matrices, the players' weights and references.
 #pragma once
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "common/types.h"
 
@@ -8,6 +10,8 @@ namespace phrisim {
 
 enum class ControllerType { cgt, lqr, ncgt };
 const char* to_string(ControllerType t);  // "cgt" | "lqr" | "ncgt"
+// The inverse of to_string; nullopt for any other text.
+std::optional<ControllerType> controller_type_from_string(std::string_view s);
 
 // Cartesian impedance plant M a + D v + K dx = u_h + u_r with n = M.rows() DOF.
 struct Plant {

@@ -31,7 +31,7 @@ class RobotPolicy {
   // from the next update() on.
   virtual void set_references(const Vec& ref_h, const Vec& ref_r) = 0;
   virtual double alpha() const = 0;
-  virtual int active() const = 0;  // 0 cgt, 1 lqr, 2 ncgt
+  virtual ControllerType active() const = 0;  // the controller acting now
   virtual std::vector<SwitchEvent> switches() const { return {}; }
   // True when the gains never change (the set-points may follow set_references): the closed
   // loop is then piecewise affine LTI and may be solved in closed form.
@@ -50,7 +50,7 @@ class FixedPolicy : public RobotPolicy {
     g_.set_references(ref_h, ref_r);
   }
   double alpha() const override { return g_.alpha; }
-  int active() const override { return static_cast<int>(g_.type); }
+  ControllerType active() const override { return g_.type; }
   bool fixed() const override { return true; }
 
  private:

@@ -8,7 +8,6 @@
 
 #include "common/error.h"
 #include "common/numfmt.h"
-#include "human_models/ioc.h"
 
 namespace phrisim {
 
@@ -151,7 +150,8 @@ struct Human::Impl {
   }
 };
 
-Human::Human(const HumanSpec& spec, const Game& game, const ControllerGains& robot, double dt)
+Human::Human(const HumanSpec& spec, const Game& game, const ControllerGains& robot, double dt,
+             const std::optional<FittedWeights>& fitted)
     : impl_(std::make_unique<Impl>(spec)) {
   check_spec(spec, dt);
   Impl& m = *impl_;
@@ -160,12 +160,13 @@ Human::Human(const HumanSpec& spec, const Game& game, const ControllerGains& rob
   m.dt = dt;
   const int n = game.dof(), ns = game.n_state();
   if (spec.model == "ioc") {
-    const IocFit fit = read_ioc_fit(spec.fit);
-    if (fit.Rh.rows() != n)
-      throw InputError(SourceLoc{spec.fit, 0, 0}, "the fit has " + std::to_string(fit.Rh.rows()) +
-                                                      " DOF, the scenario " + std::to_string(n));
-    m.game.w.Qhh = fit.Qhh;
-    m.game.w.Rh = fit.Rh;
+    if (!fitted) throw InputError("human: error: human.model: ioc needs the fitted weights");
+    if (fitted->Rh.rows() != n || fitted->Qhh.rows() != 2 * n)
+      throw InputError(SourceLoc{fitted->source, 0, 0},
+                       "the fit has " + std::to_string(fitted->Rh.rows()) + " DOF, the scenario " +
+                           std::to_string(n));
+    m.game.w.Qhh = fitted->Qhh;
+    m.game.w.Rh = fitted->Rh;
   }
   m.update_law(true);
 

@@ -3,9 +3,10 @@
 // saturation. Eigen only: it gets a state and returns an effort, it never sees an engine.
 #pragma once
 #include <memory>
+#include <optional>
 
 #include "controllers/controllers.h"
-#include "scenario/scenario.h"
+#include "human_models/human_spec.h"
 
 namespace phrisim {
 
@@ -14,9 +15,11 @@ class Human {
   // `game` holds the human's true weights and references; `robot` the robot's controller gains
   // (the ideal human plays its half of that game unless `spec.belief` says otherwise).
   // Throws RunError when the human's own game cannot be solved, InputError for a bad spec or
-  // fit file. model: ioc reads spec.fit (read_ioc_fit) and plays the belief game with the
-  // fitted Qhh, Rh in place of the scenario's.
-  Human(const HumanSpec& spec, const Game& game, const ControllerGains& robot, double dt);
+  // fitted weights of the wrong size. model: ioc needs `fitted` (the weights of spec.fit, read
+  // by the caller: runner/from_scenario.h) and plays the belief game with the fitted Qhh, Rh in
+  // place of the scenario's.
+  Human(const HumanSpec& spec, const Game& game, const ControllerGains& robot, double dt,
+        const std::optional<FittedWeights>& fitted = std::nullopt);
   ~Human();
   Human(Human&&) noexcept;
   Human& operator=(Human&&) noexcept;

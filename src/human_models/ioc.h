@@ -28,7 +28,6 @@
 #include <vector>
 
 #include "controllers/game.h"
-#include "scenario/scenario.h"
 
 namespace phrisim {
 
@@ -43,10 +42,7 @@ struct IocData {
   int rows() const { return static_cast<int>(t.size()); }
 };
 
-// Reads t, x_*, v_*, uh_* and (if all present) ur_* by header name; other columns are ignored.
-// Throws InputError "FILE:LINE:COL: error: ..." for a missing/duplicate column, a row with the
-// wrong number of fields, a malformed or non-finite number, or t not strictly increasing.
-IocData read_ioc_csv(const std::filesystem::path& csv);
+// Read from trajectory.csv by io/ioc_csv.h (read_ioc_csv).
 
 struct IocOptions {
   int min_rows = 100;
@@ -109,16 +105,7 @@ WeightFit fit_weights(const Game& game, ControllerType type, double alpha, const
 // The whole fit. Throws InputError (bad or too-short data) or RunError (no admissible weights).
 IocFit fit_ioc(const IocData& data, const Game& game, ControllerType type, double alpha,
                const IocOptions& opt = {});
-// For the CLI: reads the CSV and takes the plant, game, alpha and robot weights from `sc`.
-IocFit fit_ioc_from_csv(const std::filesystem::path& csv, const Scenario& sc);
-
-// The fit file of interface.md ("ioc:" with game, gain, setpoint, weights, gain_residual,
-// weight_residual, samples; plus alpha, std_errors and diagnostics), numbers in shortest
-// round-trip form.
-std::string ioc_fit_to_yaml(const IocFit& fit);
-// Reads a fit file; `weights` is required, the rest optional. Throws InputError at
-// FILE:LINE:COL for bad YAML, unknown or duplicate keys, bad sizes, Qhh not symmetric PSD or
-// Rh not symmetric positive definite.
-IocFit read_ioc_fit(const std::filesystem::path& path);
+// The CSV reader is io/ioc_csv.h; the fit file (write and read) scenario/ioc_fit_file.h; the
+// fit of a whole scenario runner/from_scenario.h (fit_ioc_from_csv).
 
 }  // namespace phrisim

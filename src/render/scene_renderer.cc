@@ -96,17 +96,17 @@ int body_id(const mjModel* m, std::initializer_list<const char*> names) {
 
 double norm(const Vec& v) { return v.size() ? v.norm() : 0.0; }
 
-const char* controller_name(int active) {
+// controllers/game.h's to_string, without linking the controllers here.
+const char* controller_name(ControllerType active) {
   switch (active) {
-    case 0:
+    case ControllerType::cgt:
       return "cgt";
-    case 1:
+    case ControllerType::lqr:
       return "lqr";
-    case 2:
+    case ControllerType::ncgt:
       return "ncgt";
-    default:
-      return "?";
   }
+  return "?";
 }
 
 }  // namespace

@@ -8,9 +8,9 @@
 
 #include "common/error.h"
 #include "common/numfmt.h"
-#include "controllers/arbitration.h"
 #include "human_models/human.h"
 #include "render/video_recorder.h"
+#include "runner/from_scenario.h"
 #include "sim/linear_engine.h"
 #include "sim/loop.h"
 #include "sim/mujoco/mujoco_engine.h"
@@ -153,7 +153,7 @@ struct Simulation {
 
   Simulation(const Scenario& sc, const RunOptions& opt)
       : game(scenario_game(sc)), policy(make_robot_policy(sc, game)), robot(policy->gains()) {
-    human = std::make_unique<Human>(sc.human, game, robot, sc.sim.dt);
+    human = std::make_unique<Human>(sc.human, game, robot, sc.sim.dt, fitted_weights(sc.human));
     engine = make_engine(sc, opt);
     closed_form = policy->fixed() && sc.sim.engine == "linear" && human->is_ideal();
   }

@@ -8,6 +8,7 @@
 #include <initializer_list>
 
 #include "common/numfmt.h"
+#include "scenario/fields.h"
 #include "scenario/schema.h"
 
 namespace phrisim::scenario_detail {
@@ -23,14 +24,11 @@ bool valid_name(const std::string& name) {
   return true;
 }
 
+std::string shorten(const std::string& s) { return s.size() <= 40 ? s : s.substr(0, 37) + "..."; }
+
 namespace {
 
 namespace fs = std::filesystem;
-
-constexpr double kMaxSteps = 1e8;
-constexpr double kGridTol = 1e-9;  // relative tolerance of "a whole number of steps"
-
-std::string shorten(const std::string& s) { return s.size() <= 40 ? s : s.substr(0, 37) + "..."; }
 
 std::string describe(const YNode& n) {
   switch (n.kind) {
@@ -101,8 +99,6 @@ NumStatus parse_number(const std::string& text, double& out) {
   return NumStatus::ok;
 }
 
-enum class Range { any, positive, nonneg, open01 };
-
 const char* range_text(Range r) {
   switch (r) {
     case Range::any:
@@ -131,10 +127,6 @@ bool in_range(double v, Range r) {
   return false;
 }
 
-enum class Definite { spd, psd };
-
-std::string dims(int rows, int cols) { return std::to_string(rows) + "x" + std::to_string(cols); }
-
 class Converter {
  public:
   Converter(const SourceTexts& texts, const SourceLoc& fallback)
@@ -158,7 +150,7 @@ class Converter {
 
   void check_keys(const YNode& map, const KeySpec& spec, const std::string& path) const {
     for (const MapEntry& e : map.entries)
-      if (!spec.child(e.key) || e.key == "extends" || e.key == "sweep")
+      if (!spec.child(e.key) || spec.child(e.key)->loader_only)
         fail(e.key_loc, "unknown key '" + shorten(e.key) + "' " +
                             (path.empty() ? "at the top level" : "in " + path) +
                             " (expected one of: " + spec.allowed() + ")");
@@ -218,10 +210,11 @@ class Converter {
     return v;
   }
 
-  uint64_t seed(const YNode* map, const std::string& sec, uint64_t def) const {
-    const YNode* n = get(map, "seed");
+  uint64_t seed(const YNode* map, const std::string& key, const std::string& sec,
+                uint64_t def) const {
+    const YNode* n = get(map, key);
     if (!n) return def;
-    const std::string path = sec + ".seed";
+    const std::string path = sec + "." + key;
     if (!n->is_scalar() || !n->plain || !all_digits(n->text, 0, n->text.size()))
       fail(n->loc,
            path + ": expected an integer in [0, 18446744073709551615], got " + describe(*n));
@@ -284,52 +277,35 @@ class Converter {
                      "' (expected one of: " + join(allowed) + ")");
   }
 
-  // sim.axes: the task coordinates of the MuJoCo engine, one distinct name per DOF. Default:
-  // [sim.axis] in 1 DOF, else the first dof names of x, y, z, rx, ry, rz. With more than one DOF
-  // sim.axis is not used (files that set it for the linear engine stay valid).
-  std::vector<std::string> task_axes(const YNode* sim, int n, const std::string& axis) const {
-    static const std::vector<std::string> names = {"x", "y", "z", "rx", "ry", "rz"};
-    const YNode* axis_n = get(sim, "axis");
-    const YNode* axes_n = get(sim, "axes");
-    if (!axes_n) {
-      if (n == 1) return {axis};
-      return std::vector<std::string>(names.begin(), names.begin() + n);
-    }
-    const std::string want =
-        "a list of " + std::to_string(n) +
-        " distinct names of x, y, z, rx, ry, rz (plant.dof = " + std::to_string(n) + ")";
-    if (!axes_n->is_seq())
-      fail(axes_n->loc, "sim.axes: expected " + want + ", got " + describe(*axes_n));
-    if (static_cast<int>(axes_n->items.size()) != n)
-      fail(axes_n->loc, "sim.axes has " + std::to_string(axes_n->items.size()) +
-                            " entries (expected " + want + ")");
-    std::vector<std::string> axes;
-    for (const YNode& item : axes_n->items) {
+  // A list of size.rows distinct names out of `names`.
+  std::vector<std::string> name_list(const YNode& n, const std::string& path,
+                                     std::initializer_list<const char*> names, const Size& size,
+                                     const std::string& item_name) const {
+    const std::string want = "a list of " + std::to_string(size.rows) + " distinct names of " +
+                             join(names) + " (" + size.why + ")";
+    if (!n.is_seq()) fail(n.loc, path + ": expected " + want + ", got " + describe(n));
+    if (static_cast<int>(n.items.size()) != size.rows)
+      fail(n.loc,
+           path + " has " + std::to_string(n.items.size()) + " entries (expected " + want + ")");
+    std::vector<std::string> out;
+    for (const YNode& item : n.items) {
       const std::string name = item.is_scalar() ? item.text : std::string();
       if (std::find(names.begin(), names.end(), name) == names.end())
-        fail(item.loc, "sim.axes: unknown axis " +
+        fail(item.loc, path + ": unknown " + item_name + " " +
                            (item.is_scalar() ? "'" + shorten(name) + "'" : describe(item)) +
-                           " (expected one of: x, y, z, rx, ry, rz)");
-      if (std::find(axes.begin(), axes.end(), name) != axes.end())
-        fail(item.loc, "sim.axes: axis '" + name + "' appears twice (expected " + want + ")");
-      axes.push_back(name);
+                           " (expected one of: " + join(names) + ")");
+      if (std::find(out.begin(), out.end(), name) != out.end())
+        fail(item.loc,
+             path + ": " + item_name + " '" + name + "' appears twice (expected " + want + ")");
+      out.push_back(name);
     }
-    if (n == 1 && axis_n && axes[0] != axis)
-      fail(axes_n->loc, "sim.axes [" + axes[0] + "] contradicts sim.axis: " + axis +
-                            " (expected one of them, or the same axis)");
-    return axes;
+    return out;
   }
 
   ControllerType game_type(const YNode* map, const std::string& key, const std::string& sec,
                            ControllerType def) const {
-    const std::string t = choice(map, key, sec,
-                                 def == ControllerType::cgt   ? "cgt"
-                                 : def == ControllerType::lqr ? "lqr"
-                                                              : "ncgt",
-                                 {"cgt", "lqr", "ncgt"});
-    return t == "cgt"   ? ControllerType::cgt
-           : t == "lqr" ? ControllerType::lqr
-                        : ControllerType::ncgt;
+    const std::string t = choice(map, key, sec, to_string(def), {"cgt", "lqr", "ncgt"});
+    return *controller_type_from_string(t);
   }
 
   // A vector of exactly `size` numbers.
@@ -429,34 +405,187 @@ class Converter {
   SourceLoc fallback_;
 };
 
-const char* game_label(ControllerType t) {
-  return t == ControllerType::cgt ? "cgt" : t == ControllerType::lqr ? "lqr" : "ncgt";
-}
-
-Mat diag2(int n, double pos, double vel) {
+Mat default_matrix(const Size& size, double pos, double vel) {
+  const int n = size.rows / size.per_dof;
+  if (size.per_dof == 1) return Mat::Identity(n, n) * pos;
   Vec d(2 * n);
   d << Vec::Constant(n, pos), Vec::Constant(n, vel);
   return d.asDiagonal();
 }
 
-Vec ref2(int n, double pos) {
-  Vec v = Vec::Zero(2 * n);
-  v.head(n).setConstant(pos);
+Vec default_vector(const Size& size, double pos) {
+  Vec v = Vec::Zero(size.rows);
+  v.head(size.rows / size.per_dof).setConstant(pos);
   return v;
 }
 
-// The node written for `key`, else `alt`, else the section, else the fallback.
-const YNode* first_of(std::initializer_list<const YNode*> nodes) {
-  for (const YNode* n : nodes)
-    if (n) return n;
-  return nullptr;
+// The loader: reads each key of the field table from the provenance tree, with the checks of
+// Converter, and runs the table's constraints where they stand.
+class LoadVisitor final : public FieldVisitor, public CheckContext {
+ public:
+  LoadVisitor(const Converter& c, const YNode& root)
+      : c_(c), root_(root), spec_(&scenario_schema()), map_(&root) {}
+
+  void section(const char* key, const Doc&, const std::function<void()>& body) override {
+    enter(key, body);
+  }
+  void optional_section(const char* key, bool& on, const Doc&,
+                        const std::function<void()>& body) override {
+    on = get(key) != nullptr;
+    if (on) enter(key, body);
+  }
+  void loader_key(const char*, const char*, const Doc&) override {}
+
+  void number(const char* key, double& x, Range r, Inf inf, const Doc&) override {
+    x = c_.number_or(map_, key, path_, x, r, inf == Inf::allowed);
+  }
+  void optional_number(const char* key, std::optional<double>& x, Range r, const Doc&) override {
+    if (const YNode* n = get(key)) x = c_.number(*n, key_path(key), r);
+  }
+  void integer(const char* key, int& x, int lo, int hi, const Doc&) override {
+    if (const YNode* n = get(key)) x = static_cast<int>(c_.integer(*n, key_path(key), lo, hi));
+  }
+  void seed(const char* key, uint64_t& x, const Doc&) override { x = c_.seed(map_, key, path_, x); }
+  void boolean(const char* key, bool& x, const Doc&) override {
+    x = c_.boolean(map_, key, path_, x);
+  }
+  void text(const char* key, std::string& x, const Doc&) override {
+    if (const YNode* n = get(key)) x = c_.string(*n, key_path(key));
+  }
+  void path(const char* key, std::string& x, const Doc&) override;
+  void choice(const char* key, std::string& x, std::initializer_list<const char*> values,
+              const Doc&) override {
+    x = c_.choice(map_, key, path_, x, values);
+  }
+  void game(const char* key, ControllerType& x, const Doc&) override {
+    x = c_.game_type(map_, key, path_, x);
+  }
+  void optional_game(const char* key, std::optional<ControllerType>& x, const Doc&) override {
+    if (get(key)) x = c_.game_type(map_, key, path_, ControllerType::cgt);
+  }
+  void matrix(const char* key, Mat& m, const Size& size, Definite d, double pos, double vel,
+              const Doc&) override {
+    m = c_.matrix(map_, key, path_, size.rows, size.why, d, default_matrix(size, pos, vel));
+  }
+  void state_vector(const char* key, Vec& v, const Size& size, double pos, const Doc&) override {
+    v = c_.vector(map_, key, path_, size.rows, size.why, default_vector(size, pos));
+  }
+  void vector_schedule(const char* key, std::vector<std::pair<double, Vec>>& x, const Size& size,
+                       const char* value_name, Range times, const Doc&) override;
+  void number_or_schedule(const char* key, double& x,
+                          std::vector<std::pair<double, double>>& schedule, Range values,
+                          Range times, const char* map_hint, const Doc&) override;
+  void number_list(const char* key, std::vector<double>& x, const char* what, const Doc&) override;
+  void name_list(const char* key, std::vector<std::string>& x,
+                 std::initializer_list<const char*> names, const Size& size, const char* item,
+                 const Doc&) override {
+    if (const YNode* n = get(key)) x = c_.name_list(*n, key_path(key), names, size, item);
+  }
+  void check(const std::function<void(const CheckContext&)>& fn) override { fn(*this); }
+
+  // CheckContext
+  const YNode* node(const char* key) const override { return get(key); }
+  const YNode* section_node() const override { return map_; }
+  const YNode* node_at(std::initializer_list<const char*> keys) const override {
+    const YNode* n = &root_;
+    for (const char* k : keys) {
+      n = n->is_map() ? n->find(k) : nullptr;
+      if (!n) return nullptr;
+    }
+    return n;
+  }
+  [[noreturn]] void fail(const YNode* at, const std::string& what) const override {
+    const YNode* where = at ? at : map_ ? map_ : &root_;
+    c_.fail(where->loc, what);
+  }
+
+ private:
+  const YNode* get(const char* key) const { return Converter::get(map_, key); }
+  std::string key_path(const char* key) const { return path_.empty() ? key : path_ + "." + key; }
+  // Visits the section `key` (absent: its defaults, with no node).
+  void enter(const char* key, const std::function<void()>& body) {
+    const KeySpec* spec = spec_;
+    const YNode* map = map_;
+    const std::string outer = path_;
+    const std::string inner = key_path(key);
+    map_ = c_.section(map_, *spec_, key, inner);
+    spec_ = spec_->child(key);
+    path_ = inner;
+    body();
+    spec_ = spec;
+    map_ = map;
+    path_ = outer;
+  }
+
+  const Converter& c_;
+  const YNode& root_;
+  const KeySpec* spec_;
+  const YNode* map_;
+  std::string path_;
+};
+
+void LoadVisitor::path(const char* key, std::string& x, const Doc&) {
+  const YNode* n = get(key);
+  if (!n) return;
+  const std::string text = c_.string(*n, key_path(key));
+  if (text.empty()) return;
+  // Relative to the file the path was written in; a --set value is relative to the working
+  // directory.
+  fs::path p(text);
+  if (p.is_relative() && n->loc.from_file()) p = fs::path(n->loc.file).parent_path() / p;
+  std::error_code ec;
+  fs::path abs = fs::absolute(p, ec);
+  x = (ec ? p : abs).lexically_normal().string();
 }
 
-// Whole multiple k >= 1 of `step` within the grid tolerance.
-bool whole_multiple(double value, double step) {
-  const double r = value / step;
-  const double k = std::round(r);
-  return k >= 1 && std::abs(r - k) <= kGridTol * r;
+void LoadVisitor::vector_schedule(const char* key, std::vector<std::pair<double, Vec>>& x,
+                                  const Size& size, const char* value_name, Range times,
+                                  const Doc&) {
+  const YNode* sch = get(key);
+  if (!sch) return;
+  const std::string p = key_path(key), value = value_name;
+  if (!sch->is_seq())
+    c_.fail(sch->loc, p + ": expected a list of [t, " + value + "] pairs ([] for none), got " +
+                          describe(*sch));
+  c_.schedule(
+      *sch, p, value_name, times, [&](double t, const YNode& pair, const std::string& entry) {
+        x.emplace_back(t, c_.vector(pair.items[1], entry + " " + value, size.rows, size.why));
+      });
+}
+
+void LoadVisitor::number_or_schedule(const char* key, double& x,
+                                     std::vector<std::pair<double, double>>& schedule, Range values,
+                                     Range times, const char* map_hint, const Doc&) {
+  const YNode* a = get(key);
+  if (!a) return;
+  const std::string p = key_path(key);
+  if (a->is_seq()) {
+    if (a->items.empty())
+      c_.fail(a->loc, p + ": a schedule needs at least one [t, " + key + "] pair");
+    c_.schedule(*a, p, key, times, [&](double t, const YNode& pair, const std::string& entry) {
+      schedule.emplace_back(t, c_.number(pair.items[1], entry + " " + key, values));
+    });
+    // Held constant before the first point, and times are >= 0: the value at 0 is the first.
+    x = schedule.front().second;
+  } else if (a->is_scalar()) {
+    x = c_.number(*a, p, values);
+  } else {
+    c_.fail(a->loc, p + ": expected a number " + range_text(values) + " or a schedule [[t, " + key +
+                        "], ...], got " + describe(*a) + (a->is_map() ? map_hint : ""));
+  }
+}
+
+void LoadVisitor::number_list(const char* key, std::vector<double>& x, const char* what,
+                              const Doc&) {
+  const YNode* list = get(key);
+  if (!list) return;
+  const std::string p = key_path(key);
+  if (!list->is_seq() || list->items.empty())
+    c_.fail(list->loc, p + ": expected a non-empty list of " + what + ", got " +
+                           (list->is_seq() ? std::string("an empty list") : describe(*list)));
+  x.clear();
+  for (size_t i = 0; i < list->items.size(); ++i)
+    x.push_back(c_.number(list->items[i], p + "[" + std::to_string(i) + "]"));
 }
 
 }  // namespace
@@ -464,334 +593,15 @@ bool whole_multiple(double value, double step) {
 Scenario convert_scenario(const YNode& root, const std::string& source_file,
                           const SourceTexts& texts) {
   Converter c(texts, root.loc);
-  const KeySpec& schema = scenario_schema();
   if (!root.is_map())
     c.fail(root.loc, "expected a map of keys at the top level, got " + describe(root));
-  c.check_keys(root, schema, "");
+  c.check_keys(root, scenario_schema(), "");
   Scenario s;
   s.source_file = source_file;
-  const YNode* top = &root;
-
-  // name, description
   const std::string stem = fs::path(source_file).stem().string();
   s.name = valid_name(stem) ? stem : "scenario";
-  if (const YNode* n = top->find("name")) {
-    if (n->is_null()) c.fail(n->loc, "name must not be empty (expected letters, digits, _ . -)");
-    s.name = c.string(*n, "name");
-    if (s.name.empty()) c.fail(n->loc, "name must not be empty (expected letters, digits, _ . -)");
-    if (!valid_name(s.name))
-      c.fail(n->loc, "name '" + shorten(s.name) +
-                         "' is not a safe folder name (expected letters, digits and _ . - only, "
-                         "no '..', at most 200 characters)");
-  }
-  if (const YNode* n = top->find("description")) s.description = c.string(*n, "description");
-
-  // plant
-  const YNode* plant = c.section(top, schema, "plant", "plant");
-  const YNode* dof_node = Converter::get(plant, "dof");
-  const int n = dof_node ? static_cast<int>(c.integer(*dof_node, "plant.dof", 1, 6)) : 1;
-  const std::string nn = "plant.dof = " + std::to_string(n);
-  const std::string n2 = "2 * plant.dof = " + std::to_string(2 * n);
-  const Mat I = Mat::Identity(n, n);
-  s.plant.M = c.matrix(plant, "M", "plant", n, nn, Definite::spd, 10.0 * I);
-  s.plant.D = c.matrix(plant, "D", "plant", n, nn, Definite::psd, 25.0 * I);
-  s.plant.K = c.matrix(plant, "K", "plant", n, nn, Definite::psd, Mat::Zero(n, n));
-
-  // task
-  const YNode* task = c.section(top, schema, "task", "task");
-  s.task.z0 = c.vector(task, "z0", "task", 2 * n, n2, Vec::Zero(2 * n));
-  s.task.ref_h = c.vector(task, "ref_h", "task", 2 * n, n2, ref2(n, 1.0));
-  s.task.ref_r = c.vector(task, "ref_r", "task", 2 * n, n2, ref2(n, 0.5));
-  // task.ref_h_schedule: the pairs here; their times against the step grid after `sim`.
-  std::vector<const YNode*> ref_h_schedule_times;
-  if (const YNode* sch = Converter::get(task, "ref_h_schedule")) {
-    if (!sch->is_seq())
-      c.fail(sch->loc,
-             "task.ref_h_schedule: expected a list of [t, ref_h] pairs ([] for none), got " +
-                 describe(*sch));
-    c.schedule(*sch, "task.ref_h_schedule", "ref_h", Range::positive,
-               [&](double t, const YNode& pair, const std::string& p) {
-                 s.task.ref_h_schedule.emplace_back(
-                     t, c.vector(pair.items[1], p + " ref_h", 2 * n, n2));
-                 ref_h_schedule_times.push_back(&pair.items[0]);
-               });
-  }
-
-  // weights
-  const YNode* w = c.section(top, schema, "weights", "weights");
-  s.weights.Qhh = c.matrix(w, "Qhh", "weights", 2 * n, n2, Definite::psd, diag2(n, 1, 1e-4));
-  s.weights.Qhr = c.matrix(w, "Qhr", "weights", 2 * n, n2, Definite::psd, Mat::Zero(2 * n, 2 * n));
-  s.weights.Qrh = c.matrix(w, "Qrh", "weights", 2 * n, n2, Definite::psd, Mat::Zero(2 * n, 2 * n));
-  s.weights.Qrr = c.matrix(w, "Qrr", "weights", 2 * n, n2, Definite::psd, diag2(n, 1, 1e-4));
-  s.weights.Rh = c.matrix(w, "Rh", "weights", n, nn, Definite::spd, 5e-4 * I);
-  s.weights.Rr = c.matrix(w, "Rr", "weights", n, nn, Definite::spd, 5e-4 * I);
-  s.weights.Rhr = c.matrix(w, "Rhr", "weights", n, nn, Definite::psd, Mat::Zero(n, n));
-  s.weights.Rrh = c.matrix(w, "Rrh", "weights", n, nn, Definite::psd, Mat::Zero(n, n));
-
-  // sim (before the controller and metrics, which refer to the duration)
-  const YNode* sim = c.section(top, schema, "sim", "sim");
-  s.sim.engine = c.choice(sim, "engine", "sim", "linear", {"linear", "mujoco"});
-  s.sim.duration = c.number_or(sim, "duration", "sim", 10.0, Range::positive);
-  s.sim.dt = c.number_or(sim, "dt", "sim", 0.001, Range::positive);
-  {
-    const YNode* dur_n = Converter::get(sim, "duration");
-    const YNode* dt_n = Converter::get(sim, "dt");
-    const YNode* at = first_of({dt_n, dur_n, sim});
-    const SourceLoc loc = at ? at->loc : root.loc;
-    const double steps = s.sim.duration / s.sim.dt;
-    if (s.sim.dt > s.sim.duration)
-      c.fail(loc, "sim.dt must not exceed sim.duration (got dt = " + fmt_double(s.sim.dt) +
-                      " s, duration = " + fmt_double(s.sim.duration) + " s)");
-    if (steps > kMaxSteps)
-      c.fail(loc,
-             "sim.duration / sim.dt is " + fmt_double(steps) + " steps (expected at most 1e8)");
-    if (!whole_multiple(s.sim.duration, s.sim.dt))
-      c.fail(first_of({dur_n, dt_n, sim}) ? first_of({dur_n, dt_n, sim})->loc : root.loc,
-             "sim.duration must be a whole number of sim.dt steps (got duration / dt = " +
-                 fmt_double(steps) + ")");
-    s.sim.output_dt = s.sim.dt;
-    if (const YNode* o = Converter::get(sim, "output_dt")) {
-      const double v = c.number(*o, "sim.output_dt", Range::nonneg);
-      if (v > 0) {
-        if (!whole_multiple(v, s.sim.dt))
-          c.fail(o->loc,
-                 "sim.output_dt must be a positive whole multiple of sim.dt, or 0 for "
-                 "sim.dt (got output_dt / dt = " +
-                     fmt_double(v / s.sim.dt) + ")");
-        if (!whole_multiple(s.sim.duration, v))
-          c.fail(o->loc,
-                 "sim.duration must be a whole number of sim.output_dt samples (got "
-                 "duration / output_dt = " +
-                     fmt_double(s.sim.duration / v) + ")");
-        s.sim.output_dt = v;
-      }
-    }
-  }
-  s.sim.axis = c.choice(sim, "axis", "sim", "x", {"x", "y", "z"});
-  s.sim.axes = c.task_axes(sim, n, s.sim.axis);
-  if (n == 1) s.sim.axis = s.sim.axes[0];  // the two agree in 1 DOF
-  const YNode* sensor = c.section(sim, *schema.child("sim"), "sensor", "sim.sensor");
-  s.sim.sensor.noise_std = c.number_or(sensor, "noise_std", "sim.sensor", 0.0, Range::nonneg);
-  s.sim.sensor.bias = c.number_or(sensor, "bias", "sim.sensor", 0.0, Range::any);
-  s.sim.sensor.filter_tau = c.number_or(sensor, "filter_tau", "sim.sensor", 0.0, Range::nonneg);
-  s.sim.sensor.deadband = c.number_or(sensor, "deadband", "sim.sensor", 0.0, Range::nonneg);
-  s.sim.sensor.seed = c.seed(sensor, "sim.sensor", 2);
-
-  // controller
-  const KeySpec& cspec = *schema.child("controller");
-  const YNode* ctl = c.section(top, schema, "controller", "controller");
-  const std::string type =
-      c.choice(ctl, "type", "controller", "cgt", {"cgt", "lqr", "ncgt", "switching"});
-  s.controller.switching = type == "switching";
-  if (!s.controller.switching)
-    s.controller.type = type == "cgt"   ? ControllerType::cgt
-                        : type == "lqr" ? ControllerType::lqr
-                                        : ControllerType::ncgt;
-  if (const YNode* a = Converter::get(ctl, "alpha")) {
-    if (a->is_seq()) {
-      if (a->items.empty())
-        c.fail(a->loc, "controller.alpha: a schedule needs at least one [t, alpha] pair");
-      c.schedule(*a, "controller.alpha", "alpha", Range::nonneg,
-                 [&](double t, const YNode& pair, const std::string& p) {
-                   s.controller.alpha_schedule.emplace_back(
-                       t, c.number(pair.items[1], p + " alpha", Range::open01));
-                 });
-      // Held constant before the first point, and times are >= 0: alpha(0) is the first value.
-      s.controller.alpha = s.controller.alpha_schedule.front().second;
-    } else if (a->is_scalar()) {
-      s.controller.alpha = c.number(*a, "controller.alpha", Range::open01);
-    } else {
-      c.fail(a->loc,
-             "controller.alpha: expected a number in (0, 1) or a schedule [[t, alpha], "
-             "...], got " +
-                 describe(*a) +
-                 (a->is_map() ? " (an arbitration law goes under controller.arbitration)" : ""));
-    }
-  }
-  if (const YNode* arb = c.section(ctl, cspec, "arbitration", "controller.arbitration")) {
-    ArbitrationSpec& A = s.controller.arbitration;
-    A.enabled = true;
-    const std::string sec = "controller.arbitration";
-    A.law = c.choice(arb, "law", sec, "force", {"force"});
-    A.gain = c.number_or(arb, "gain", sec, A.gain, Range::nonneg);
-    A.alpha_min = c.number_or(arb, "alpha_min", sec, A.alpha_min, Range::open01);
-    A.alpha_max = c.number_or(arb, "alpha_max", sec, A.alpha_max, Range::open01);
-    A.rate_limit = c.number_or(arb, "rate_limit", sec, A.rate_limit, Range::positive, true);
-    if (A.alpha_min > A.alpha_max) {
-      const YNode* at =
-          first_of({Converter::get(arb, "alpha_max"), Converter::get(arb, "alpha_min"), arb});
-      c.fail(at->loc,
-             sec + ".alpha_max must be >= alpha_min (got alpha_min = " + fmt_double(A.alpha_min) +
-                 ", alpha_max = " + fmt_double(A.alpha_max) + ")");
-    }
-    if (!s.controller.alpha_schedule.empty())
-      c.fail(arb->loc, sec +
-                           " starts from a number controller.alpha (expected a number, not a "
-                           "schedule, in controller.alpha)");
-  }
-  if (const YNode* sw = c.section(ctl, cspec, "switching", "controller.switching")) {
-    SwitchingSpec& S = s.controller.switch_spec;
-    const std::string sec = "controller.switching";
-    S.human_leads = c.game_type(sw, "human_leads", sec, S.human_leads);
-    S.robot_leads = c.game_type(sw, "robot_leads", sec, S.robot_leads);
-    S.threshold = c.number_or(sw, "threshold", sec, S.threshold, Range::open01);
-    S.hysteresis = c.number_or(sw, "hysteresis", sec, S.hysteresis, Range::nonneg);
-    S.blend = c.number_or(sw, "blend", sec, S.blend, Range::nonneg);
-    if (!(S.threshold - S.hysteresis > 0 && S.threshold + S.hysteresis < 1)) {
-      const YNode* at =
-          first_of({Converter::get(sw, "hysteresis"), Converter::get(sw, "threshold"), sw});
-      c.fail(at->loc, sec +
-                          ": threshold +- hysteresis must stay in (0, 1), else a role is never "
-                          "reached (got threshold = " +
-                          fmt_double(S.threshold) + ", hysteresis = " + fmt_double(S.hysteresis) +
-                          ")");
-    }
-  }
-  if (s.controller.switching &&
-      s.controller.switch_spec.human_leads == s.controller.switch_spec.robot_leads) {
-    const YNode* sw = Converter::get(ctl, "switching");
-    const YNode* at =
-        first_of({Converter::get(sw, "robot_leads"), Converter::get(sw, "human_leads"), sw,
-                  Converter::get(ctl, "type")});
-    c.fail(at->loc,
-           "controller.switching: human_leads and robot_leads must differ with type: "
-           "switching (both are " +
-               std::string(game_label(s.controller.switch_spec.human_leads)) +
-               "; nothing to switch)");
-  }
-  if (s.controller.switching) {
-    // The controller active at t = 0 (interface.md: the human leads iff alpha >= threshold).
-    double a0 = s.controller.alpha;
-    if (s.controller.arbitration.enabled)
-      a0 = std::clamp(a0, s.controller.arbitration.alpha_min, s.controller.arbitration.alpha_max);
-    s.controller.type = a0 >= s.controller.switch_spec.threshold
-                            ? s.controller.switch_spec.human_leads
-                            : s.controller.switch_spec.robot_leads;
-  }
-
-  // human
-  const KeySpec& hspec = *schema.child("human");
-  const YNode* hum = c.section(top, schema, "human", "human");
-  HumanSpec& H = s.human;
-  H.model = c.choice(hum, "model", "human", "ideal", {"ideal", "ioc"});
-  const YNode* fit_n = Converter::get(hum, "fit");
-  if (fit_n) {
-    const std::string fit = c.string(*fit_n, "human.fit");
-    if (!fit.empty()) {
-      // Relative to the file the path was written in; a --set value is relative to the
-      // working directory.
-      fs::path p(fit);
-      if (p.is_relative() && fit_n->loc.from_file())
-        p = fs::path(fit_n->loc.file).parent_path() / p;
-      std::error_code ec;
-      fs::path abs = fs::absolute(p, ec);
-      H.fit = (ec ? p : abs).lexically_normal().string();
-    }
-  }
-  if (H.model == "ioc") {
-    if (H.fit.empty()) {
-      const YNode* at = first_of({fit_n, Converter::get(hum, "model")});
-      c.fail(at->loc,
-             "human.model: ioc needs human.fit (expected the path of a fit file written "
-             "by `phrisim ioc`)");
-    }
-    std::error_code ec;
-    if (!fs::is_regular_file(H.fit, ec))
-      c.fail(fit_n->loc, "human.fit: no such file '" + shorten(fit_n->text) + "' (resolved to " +
-                             H.fit + "; expected a fit file written by `phrisim ioc`)");
-  }
-  const YNode* noise = c.section(hum, hspec, "noise", "human.noise");
-  H.noise.std = c.number_or(noise, "std", "human.noise", 0.0, Range::nonneg);
-  H.noise.kind = c.choice(noise, "kind", "human.noise", "white", {"white", "ou"}) == "ou"
-                     ? NoiseSpec::Kind::ou
-                     : NoiseSpec::Kind::white;
-  H.noise.tau = c.number_or(noise, "tau", "human.noise", 0.1, Range::positive);
-  H.noise.seed = c.seed(noise, "human.noise", 1);
-  H.delay = c.number_or(hum, "delay", "human", 0.0, Range::nonneg);
-  H.lag = c.number_or(hum, "lag", "human", 0.0, Range::nonneg);
-  H.saturation = c.number_or(hum, "saturation", "human", kInf, Range::positive, true);
-  H.rate_limit = c.number_or(hum, "rate_limit", "human", kInf, Range::positive, true);
-  if (const YNode* b = c.section(hum, hspec, "belief", "human.belief")) {
-    if (Converter::get(b, "type"))
-      H.belief.type = c.game_type(b, "type", "human.belief", ControllerType::cgt);
-    if (const YNode* a = Converter::get(b, "alpha"))
-      H.belief.alpha = c.number(*a, "human.belief.alpha", Range::open01);
-  }
-
-  // metrics
-  const YNode* met = c.section(top, schema, "metrics", "metrics");
-  if (const YNode* win = Converter::get(met, "windows")) {
-    if (!win->is_seq() || win->items.empty())
-      c.fail(win->loc,
-             "metrics.windows: expected a non-empty list of times in (0, sim.duration], "
-             "got " +
-                 (win->is_seq() ? std::string("an empty list") : describe(*win)));
-    for (size_t i = 0; i < win->items.size(); ++i) {
-      const YNode& item = win->items[i];
-      const std::string p = "metrics.windows[" + std::to_string(i) + "]";
-      const double T = c.number(item, p);
-      if (!(T > 0 && T <= s.sim.duration))
-        c.fail(item.loc, p + " must be in (0, sim.duration] = (0, " + fmt_double(s.sim.duration) +
-                             "] (got " + shorten(item.text) + ")");
-      if (!s.metrics.windows.empty() && !(T > s.metrics.windows.back()))
-        c.fail(item.loc, p + ": windows must increase strictly (got " + fmt_double(T) + " after " +
-                             fmt_double(s.metrics.windows.back()) + ")");
-      s.metrics.windows.push_back(T);
-    }
-  } else {
-    s.metrics.windows = {s.sim.duration};
-  }
-
-  // task.ref_h_schedule against the step grid: each entry takes effect at its own step, after
-  // t = 0 (that target is task.ref_h) and before the last sample (whose efforts are never
-  // applied: a change there would alter nothing but that row).
-  {
-    const long steps = std::lround(s.sim.duration / s.sim.dt);
-    long prev_k = 0;
-    for (size_t i = 0; i < ref_h_schedule_times.size(); ++i) {
-      const YNode& tn = *ref_h_schedule_times[i];
-      const std::string p = "task.ref_h_schedule[" + std::to_string(i) + "]";
-      const double t = s.task.ref_h_schedule[i].first;
-      const long k = ref_h_schedule_step(t, s.sim.dt);
-      if (k < 1)
-        c.fail(tn.loc, p + " time " + fmt_double(t) +
-                           " takes effect at t = 0 (the first step at or after it; expected at "
-                           "least sim.dt = " +
-                           fmt_double(s.sim.dt) + ", a target from t = 0 is task.ref_h)");
-      if (k >= steps)
-        c.fail(tn.loc, p + " time must be at most sim.duration - sim.dt = " +
-                           fmt_double(s.sim.duration - s.sim.dt) + " (got " + shorten(tn.text) +
-                           "; the first step at or after it is the last sample)");
-      if (i > 0 && k == prev_k)
-        c.fail(tn.loc, p + " takes effect at the same step as entry " + std::to_string(i - 1) +
-                           " (t = " + fmt_double(static_cast<double>(k) * s.sim.dt) +
-                           "; expected entries at least sim.dt = " + fmt_double(s.sim.dt) +
-                           " apart, the first step at or after t)");
-      prev_k = k;
-    }
-  }
-
-  // video
-  const YNode* vid = c.section(top, schema, "video", "video");
-  VideoSpec& V = s.video;
-  V.enabled = c.boolean(vid, "enabled", "video", false);
-  for (auto [key, field] :
-       {std::pair<const char*, int*>{"width", &V.width}, {"height", &V.height}}) {
-    if (const YNode* d = Converter::get(vid, key)) {
-      *field = static_cast<int>(c.integer(*d, std::string("video.") + key, 16, 8192));
-      if (*field % 2 != 0)
-        c.fail(d->loc, std::string("video.") + key + " must be even (got " + d->text +
-                           "; H.264 in yuv420p needs even sizes)");
-    }
-  }
-  if (const YNode* f = Converter::get(vid, "fps")) {
-    V.fps = c.number(*f, "video.fps", Range::positive);
-    if (V.fps > 1000) c.fail(f->loc, "video.fps must be in (0, 1000] (got " + f->text + ")");
-  }
-  V.camera =
-      c.choice(vid, "camera", "video", "side", {"side", "top", "front", "ee", "track", "free"});
-  V.backend = c.choice(vid, "backend", "video", "osmesa", {"osmesa", "egl"});
-  V.quality = c.choice(vid, "quality", "video", "default", {"default", "fast", "high"});
+  LoadVisitor loader(c, root);
+  visit_scenario(loader, s);
   return s;
 }
 

@@ -17,6 +17,9 @@ using SourceTexts = std::map<std::string, std::string>;
 Scenario convert_scenario(const YNode& root, const std::string& source_file,
                           const SourceTexts& texts);
 
+// `s` itself when short, else its first 37 characters and "...", for messages.
+std::string shorten(const std::string& s);
+
 // True for a name of letters, digits and `_ . -`, without "..", not "." (a safe folder name).
 bool valid_name(const std::string& name);
 

@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "scenario/convert.h"
+#include "scenario/fields.h"
 #include "scenario/schema.h"
 #include "scenario/yaml_tree.h"
 
@@ -86,7 +87,7 @@ YNode parse_root(const std::string& text, const std::string& label, Context& ctx
 YNode load_tree(const std::string& label, const std::string& text,
                 std::vector<std::pair<fs::path, std::string>>& chain, Context& ctx) {
   YNode root = parse_root(text, label, ctx);
-  const MapEntry* ext = root.find_entry("extends");
+  const MapEntry* ext = root.find_entry(kExtendsKey);
   if (!ext) return root;
   const YNode& v = ext->value;
   if (!v.is_scalar() || v.text.empty())
@@ -115,9 +116,9 @@ YNode load_tree(const std::string& label, const std::string& text,
   YNode merged = load_tree(base_label, base_text, chain, ctx);
   chain.pop_back();
   const SourceLoc root_loc = root.loc;
-  root.erase("extends");
+  root.erase(kExtendsKey);
   // A sweep is replaced as a whole, so a derived file can drop or redefine its base's sweep.
-  if (root.find("sweep")) merged.erase("sweep");
+  if (root.find(kSweepKey)) merged.erase(kSweepKey);
   merge_into(merged, root);
   merged.loc = root_loc;
   return merged;
@@ -156,10 +157,17 @@ bool overlaps(const std::string& a, const std::string& b) {
 std::string sweep_key_problem(const std::string& key) {
   std::string why = check_path(key);
   if (!why.empty()) return why;
-  if (key == "name" || key == "description" || key == "extends" || key == "sweep")
-    return "'" + key +
-           "' cannot be swept (expected a key of plant, task, weights, controller, "
-           "human, sim, metrics or video)";
+  // Only keys of a section may be swept: not the top-level leaves (name, extends, ...).
+  const KeySpec& top = scenario_schema();
+  if (const KeySpec* leaf = top.child(key); leaf && !leaf->section()) {
+    std::vector<std::string> sections;
+    for (const KeySpec& c : top.children)
+      if (c.section()) sections.push_back(c.name);
+    std::string list;
+    for (size_t i = 0; i < sections.size(); ++i)
+      list += (i == 0 ? "" : i + 1 == sections.size() ? " or " : ", ") + sections[i];
+    return "'" + key + "' cannot be swept (expected a key of " + list + ")";
+  }
   return {};
 }
 
@@ -170,11 +178,11 @@ void apply_override(YNode& root, const std::string& spec, Context& ctx) {
   if (eq == std::string::npos)
     throw InputError(where, "expected KEY=VALUE (e.g. --set controller.alpha=0.3)");
   if (key.empty()) throw InputError(where, "empty key (expected KEY=VALUE)");
-  if (key == "extends")
+  if (key == kExtendsKey)
     throw InputError(where, "extends cannot be set from the command line (write it in the file)");
-  const bool sweep_edit = key.rfind("sweep.", 0) == 0;
-  const std::string path = sweep_edit ? key.substr(6) : key;
-  if (key != "sweep") {
+  const bool sweep_edit = key.rfind(std::string(kSweepKey) + ".", 0) == 0;
+  const std::string path = sweep_edit ? key.substr(std::string(kSweepKey).size() + 1) : key;
+  if (key != kSweepKey) {
     const std::string why = sweep_edit ? sweep_key_problem(path) : check_path(path);
     if (!why.empty()) throw InputError(where, "unknown key: " + why);
   }
@@ -182,15 +190,15 @@ void apply_override(YNode& root, const std::string& spec, Context& ctx) {
   YNode value = parse_yaml(spec.substr(eq + 1), where.file, false, ctx.limits, &had_document);
   if (!had_document) value = YNode{};
   if (value.loc.file.empty()) value.loc = where;
-  YNode* sweep = root.find("sweep");
-  if (!sweep_edit && key != "sweep" && sweep && sweep->is_map())
+  YNode* sweep = root.find(kSweepKey);
+  if (!sweep_edit && key != kSweepKey && sweep && sweep->is_map())
     for (const MapEntry& e : sweep->entries)
       if (overlaps(e.key, key))
         throw InputError(where, key + " is swept (sweep key '" + e.key + "' at " + e.key_loc.str() +
                                     "); change the sweep with --set sweep." + e.key +
                                     "=[...] instead");
   if (sweep_edit)
-    set_path(root, {"sweep", path}, std::move(value), where, ctx);
+    set_path(root, {kSweepKey, path}, std::move(value), where, ctx);
   else
     set_path(root, split_path(key), std::move(value), where, ctx);
 }
@@ -212,11 +220,11 @@ bool safe_folder_part(const std::string& t) {
 }
 
 std::vector<SweepAxis> take_sweep(YNode& root, const Context& ctx) {
-  const MapEntry* entry = root.find_entry("sweep");
+  const MapEntry* entry = root.find_entry(kSweepKey);
   if (!entry) return {};
   const YNode sweep = entry->value;
   const SourceLoc sweep_loc = entry->key_loc;
-  root.erase("sweep");
+  root.erase(kSweepKey);
   if (!sweep.is_map())
     fail_at(ctx, sweep.loc,
             "sweep: expected a map of dotted keys to lists of values, got " + kind_name(sweep));
@@ -233,7 +241,7 @@ std::vector<SweepAxis> take_sweep(YNode& root, const Context& ctx) {
     const YNode& list = e.value;
     if (!list.is_seq() || list.items.empty())
       fail_at(ctx, list.loc,
-              "sweep." + e.key + ": expected a non-empty list of values, got " +
+              std::string(kSweepKey) + "." + e.key + ": expected a non-empty list of values, got " +
                   (list.is_seq() ? std::string("an empty list") : kind_name(list)));
     if (points * static_cast<double>(list.items.size()) > static_cast<double>(kMaxSweepPoints))
       fail_at(ctx, sweep_loc,
@@ -245,14 +253,15 @@ std::vector<SweepAxis> take_sweep(YNode& root, const Context& ctx) {
       const std::string text = flow_text(item);
       if (!safe_folder_part(text))
         fail_at(ctx, item.loc,
-                "sweep." + e.key + ": value '" + text.substr(0, 40) +
+                std::string(kSweepKey) + "." + e.key + ": value '" + text.substr(0, 40) +
                     "' cannot be part of a folder name (expected no '/', '\\', "
                     "control characters, not '.' or '..', at most 255 bytes)");
       auto [it, fresh] = seen.emplace(text, axis.values.size());
       if (!fresh)
         fail_at(ctx, item.loc,
-                "sweep." + e.key + ": duplicate value '" + text + "' (first at " +
-                    axis.values[it->second].loc.str() + "; expected distinct values)");
+                std::string(kSweepKey) + "." + e.key + ": duplicate value '" + text +
+                    "' (first at " + axis.values[it->second].loc.str() +
+                    "; expected distinct values)");
       axis.values.push_back(item);
       axis.texts.push_back(text);
     }

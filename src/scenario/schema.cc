@@ -1,5 +1,7 @@
 #include "scenario/schema.h"
 
+#include "scenario/fields.h"
+
 namespace phrisim::scenario_detail {
 
 const KeySpec* KeySpec::child(const std::string& key) const {
@@ -16,37 +18,73 @@ std::string KeySpec::allowed() const {
 
 namespace {
 
-KeySpec leaf(const char* name) { return KeySpec{name, {}}; }
-KeySpec section(const char* name, std::vector<KeySpec> children) {
-  return KeySpec{name, std::move(children)};
-}
+// Collects the key tree of the field table.
+class SchemaVisitor final : public FieldVisitor {
+ public:
+  explicit SchemaVisitor(KeySpec& root) : cur_(&root) {}
+
+  void section(const char* key, const Doc&, const std::function<void()>& body) override {
+    cur_->children.push_back(KeySpec{key, {}});
+    KeySpec* outer = cur_;
+    cur_ = &cur_->children.back();
+    body();
+    cur_ = outer;
+  }
+  void optional_section(const char* key, bool&, const Doc& d,
+                        const std::function<void()>& body) override {
+    section(key, d, body);
+  }
+  void loader_key(const char* key, const char*, const Doc&) override {
+    cur_->children.push_back(KeySpec{key, {}, true});
+  }
+  void number(const char* k, double&, Range, Inf, const Doc&) override { leaf(k); }
+  void optional_number(const char* k, std::optional<double>&, Range, const Doc&) override {
+    leaf(k);
+  }
+  void integer(const char* k, int&, int, int, const Doc&) override { leaf(k); }
+  void seed(const char* k, uint64_t&, const Doc&) override { leaf(k); }
+  void boolean(const char* k, bool&, const Doc&) override { leaf(k); }
+  void text(const char* k, std::string&, const Doc&) override { leaf(k); }
+  void path(const char* k, std::string&, const Doc&) override { leaf(k); }
+  void choice(const char* k, std::string&, std::initializer_list<const char*>,
+              const Doc&) override {
+    leaf(k);
+  }
+  void game(const char* k, ControllerType&, const Doc&) override { leaf(k); }
+  void optional_game(const char* k, std::optional<ControllerType>&, const Doc&) override {
+    leaf(k);
+  }
+  void matrix(const char* k, Mat&, const Size&, Definite, double, double, const Doc&) override {
+    leaf(k);
+  }
+  void state_vector(const char* k, Vec&, const Size&, double, const Doc&) override { leaf(k); }
+  void vector_schedule(const char* k, std::vector<std::pair<double, Vec>>&, const Size&,
+                       const char*, Range, const Doc&) override {
+    leaf(k);
+  }
+  void number_or_schedule(const char* k, double&, std::vector<std::pair<double, double>>&, Range,
+                          Range, const char*, const Doc&) override {
+    leaf(k);
+  }
+  void number_list(const char* k, std::vector<double>&, const char*, const Doc&) override {
+    leaf(k);
+  }
+  void name_list(const char* k, std::vector<std::string>&, std::initializer_list<const char*>,
+                 const Size&, const char*, const Doc&) override {
+    leaf(k);
+  }
+
+ private:
+  void leaf(const char* key) { cur_->children.push_back(KeySpec{key, {}}); }
+  KeySpec* cur_;
+};
 
 KeySpec make_schema() {
-  return section(
-      "",
-      {leaf("name"), leaf("description"), leaf("extends"),
-       section("plant", {leaf("dof"), leaf("M"), leaf("D"), leaf("K")}),
-       section("task", {leaf("z0"), leaf("ref_h"), leaf("ref_r"), leaf("ref_h_schedule")}),
-       section("weights", {leaf("Qhh"), leaf("Qhr"), leaf("Qrh"), leaf("Qrr"), leaf("Rh"),
-                           leaf("Rr"), leaf("Rhr"), leaf("Rrh")}),
-       section("controller",
-               {leaf("type"), leaf("alpha"),
-                section("arbitration", {leaf("law"), leaf("gain"), leaf("alpha_min"),
-                                        leaf("alpha_max"), leaf("rate_limit")}),
-                section("switching", {leaf("human_leads"), leaf("robot_leads"), leaf("threshold"),
-                                      leaf("hysteresis"), leaf("blend")})}),
-       section("human", {leaf("model"), leaf("fit"),
-                         section("noise", {leaf("std"), leaf("kind"), leaf("tau"), leaf("seed")}),
-                         leaf("delay"), leaf("lag"), leaf("saturation"), leaf("rate_limit"),
-                         section("belief", {leaf("type"), leaf("alpha")})}),
-       section("sim", {leaf("engine"), leaf("duration"), leaf("dt"), leaf("output_dt"),
-                       leaf("axis"), leaf("axes"),
-                       section("sensor", {leaf("noise_std"), leaf("bias"), leaf("filter_tau"),
-                                          leaf("deadband"), leaf("seed")})}),
-       section("metrics", {leaf("windows")}),
-       section("video", {leaf("enabled"), leaf("width"), leaf("height"), leaf("fps"),
-                         leaf("camera"), leaf("backend"), leaf("quality")}),
-       leaf("sweep")});
+  KeySpec root{"", {}};
+  SchemaVisitor v(root);
+  Scenario defaults;
+  visit_scenario(v, defaults);
+  return root;
 }
 
 }  // namespace

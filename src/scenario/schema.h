@@ -1,5 +1,6 @@
-// The keys a scenario may contain, as a tree: used to reject unknown keys (saying which are
-// allowed) and to check the dotted paths of `--set` and `sweep`.
+// The keys a scenario may contain, as a tree derived from the field table (fields.cc): used to
+// reject unknown keys (saying which are allowed) and to check the dotted paths of `--set` and
+// `sweep`.
 #pragma once
 #include <string>
 #include <vector>
@@ -9,6 +10,7 @@ namespace phrisim::scenario_detail {
 struct KeySpec {
   std::string name;
   std::vector<KeySpec> children;  // non-empty: a section (a map of further keys)
+  bool loader_only = false;       // extends, sweep: read by the loader, never by the table
   bool section() const { return !children.empty(); }
   const KeySpec* child(const std::string& key) const;
   std::string allowed() const;  // "a, b, c"

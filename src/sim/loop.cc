@@ -17,7 +17,7 @@ long whole_steps(double duration, double dt, const char* what) {
   return static_cast<long>(rounded);
 }
 
-std::vector<RefChange> ref_h_changes(const Scenario& sc) {
+std::vector<RefChange> ref_h_changes(const SimSetup& sc) {
   if (sc.task.ref_h_schedule.empty()) return {};
   const long steps = whole_steps(sc.sim.duration, sc.sim.dt, "sim.duration");
   std::vector<RefChange> changes;
@@ -77,13 +77,13 @@ void finish_metrics(LoopResult& r, const PositionRecord& pos, double out_dt,
 
 }  // namespace
 
-LoopResult run_stepped(const Scenario& sc, const Game& game, const ControllerGains& robot,
+LoopResult run_stepped(const SimSetup& sc, const Game& game, const ControllerGains& robot,
                        Human& human, Engine& engine, const LoopOutputs& out) {
   FixedPolicy policy(robot);
   return run_stepped(sc, game, policy, human, engine, out);
 }
 
-LoopResult run_stepped(const Scenario& sc, const Game& game, RobotPolicy& robot, Human& human,
+LoopResult run_stepped(const SimSetup& sc, const Game& game, RobotPolicy& robot, Human& human,
                        Engine& engine, const LoopOutputs& out) {
   const double dt = sc.sim.dt;
   const long steps = whole_steps(sc.sim.duration, dt, "sim.duration");
@@ -157,7 +157,7 @@ LoopResult run_stepped(const Scenario& sc, const Game& game, RobotPolicy& robot,
   return result;
 }
 
-LoopResult run_closed_form(const Scenario& sc, const Game& game, const ControllerGains& robot,
+LoopResult run_closed_form(const SimSetup& sc, const Game& game, const ControllerGains& robot,
                            Human& human, const LoopOutputs& out) {
   const int n = game.dof(), nz = 2 * n;
   const double out_dt = sc.output_dt();
@@ -204,7 +204,7 @@ LoopResult run_closed_form(const Scenario& sc, const Game& game, const Controlle
   PositionRecord positions(n);
   Sample s;
   s.alpha = robot.alpha;
-  s.active = static_cast<int>(robot.type);
+  s.active = robot.type;
   auto fill = [&](double t, const Vec& v, const Segment& sg) {
     s.t = t;
     s.z = v.head(nz);

@@ -9,10 +9,10 @@
 
 #include "controllers/robot_policy.h"
 #include "human_models/human.h"
-#include "scenario/scenario.h"
 #include "sim/engine.h"
 #include "sim/metrics.h"
 #include "sim/sample.h"
+#include "sim/sim_spec.h"
 
 namespace phrisim {
 
@@ -47,15 +47,15 @@ struct RefChange {
 // force is no change and is left out, so such a run is the run without it, bit for bit.
 // Throws InputError for entries the loader would reject (size, finiteness, steps not in
 // [1, duration / dt - 1] or not strictly increasing).
-std::vector<RefChange> ref_h_changes(const Scenario& sc);
+std::vector<RefChange> ref_h_changes(const SimSetup& sc);
 
 // Steps `engine` from its current state for sc.sim.duration; the robot acts through `robot`.
 // Each step k: robot.update, then (at a RefChange's step) the new target to the robot, the
 // human and the costs, then the efforts.
-LoopResult run_stepped(const Scenario& sc, const Game& game, RobotPolicy& robot, Human& human,
+LoopResult run_stepped(const SimSetup& sc, const Game& game, RobotPolicy& robot, Human& human,
                        Engine& engine, const LoopOutputs& out);
 // The same with constant gains.
-LoopResult run_stepped(const Scenario& sc, const Game& game, const ControllerGains& robot,
+LoopResult run_stepped(const SimSetup& sc, const Game& game, const ControllerGains& robot,
                        Human& human, Engine& engine, const LoopOutputs& out);
 
 // The linear plant with a noise-free ideal human and fixed gains: the closed loop is affine LTI
@@ -63,7 +63,7 @@ LoopResult run_stepped(const Scenario& sc, const Game& game, const ControllerGai
 // on the output grid, each segment from the exact state at its start (a change between two
 // output samples is evaluated exactly at its step time). The human is told the changes (it
 // ends in the last segment's state).
-LoopResult run_closed_form(const Scenario& sc, const Game& game, const ControllerGains& robot,
+LoopResult run_closed_form(const SimSetup& sc, const Game& game, const ControllerGains& robot,
                            Human& human, const LoopOutputs& out);
 
 }  // namespace phrisim

@@ -3,17 +3,18 @@
 #include <vector>
 
 #include "common/types.h"
+#include "controllers/game.h"
 
 namespace phrisim {
 
 struct Sample {
   double t = 0;
-  Vec z;                       // [dx; v] (2n): the engine's measured state at t
-  Vec u_h, u_r;                // efforts applied over [t, t + dt)
-  Vec u_h_nominal;             // the ideal human effort for the robot's game, on the true state
-  Vec f_meas;                  // the human force as measured (linear engine: = u_h)
-  double alpha = 0.5;          // the Pareto weight used by this row's efforts
-  int active = 0;              // active controller: 0 cgt, 1 lqr, 2 ncgt
+  Vec z;               // [dx; v] (2n): the engine's measured state at t
+  Vec u_h, u_r;        // efforts applied over [t, t + dt)
+  Vec u_h_nominal;     // the ideal human effort for the robot's game, on the true state
+  Vec f_meas;          // the human force as measured (linear engine: = u_h)
+  double alpha = 0.5;  // the Pareto weight used by this row's efforts
+  ControllerType active = ControllerType::cgt;  // the controller acting (CSV: its number)
   Vec ref_h;                   // the human's target in force for this row's efforts
   Vec shared_ref;              // CGT's shared reference z_ref in force (empty under LQR, NCGT);
                                // filled for video frames only

@@ -1,2 +1,2 @@
 phrisim_test(test_arbitration test_gain_table.cc test_arbitration.cc test_six_dof.cc)
-target_link_libraries(test_arbitration PRIVATE phrisim_sim)
+target_link_libraries(test_arbitration PRIVATE phrisim_runner)

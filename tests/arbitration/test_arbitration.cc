@@ -9,6 +9,8 @@
 #include "common/error.h"
 #include "controllers/arbitration.h"
 #include "human_models/human.h"
+#include "runner/from_scenario.h"
+#include "scenario/scenario.h"
 #include "sim/linear_engine.h"
 #include "sim/loop.h"
 #include "support/games.h"
@@ -214,7 +216,7 @@ TEST(SwitchingPolicy, HysteresisDecidesTheSwitchTimes) {
   // no switch) -> 0.3 at t = 2 (below 0.45: robot) -> 0.54 at t = 3 (inside) -> 0.7 at t = 4.
   SwitchingPolicy p(g, switching(0.5, 0.05, 0.1),
                     AlphaSource::schedule({{0, 0.5}, {1, 0.46}, {2, 0.3}, {3, 0.54}, {4, 0.7}}));
-  std::vector<int> active;
+  std::vector<ControllerType> active;
   for (long k = 0; k <= 5000; ++k) {
     p.update(k, k * dt, vec({0, 0}), one(0));
     active.push_back(p.active());
@@ -237,18 +239,18 @@ TEST(SwitchingPolicy, HysteresisDecidesTheSwitchTimes) {
   EXPECT_EQ(sw[0].to, ControllerType::ncgt);
   EXPECT_EQ(sw[1].t, k_up * dt);
   EXPECT_EQ(sw[1].to, ControllerType::cgt);
-  EXPECT_EQ(active[k_down - 1], 0);
-  EXPECT_EQ(active[k_down], 2);
-  EXPECT_EQ(active[k_up - 1], 2);
-  EXPECT_EQ(active[k_up], 0);
+  EXPECT_EQ(active[k_down - 1], ControllerType::cgt);
+  EXPECT_EQ(active[k_down], ControllerType::ncgt);
+  EXPECT_EQ(active[k_up - 1], ControllerType::ncgt);
+  EXPECT_EQ(active[k_up], ControllerType::cgt);
 }
 
 TEST(SwitchingPolicy, StartsWithTheHumanLeadingIffAlphaAtLeastThreshold) {
   const Game g = game_of(paper_scenario());
   SwitchingPolicy at(g, switching(0.5, 0.05, 0.1), AlphaSource::schedule({{0, 0.5}, {1, 0.8}}));
   SwitchingPolicy below(g, switching(0.5, 0.05, 0.1), AlphaSource::schedule({{0, 0.49}, {1, 0.2}}));
-  EXPECT_EQ(at.active(), 0);
-  EXPECT_EQ(below.active(), 2);
+  EXPECT_EQ(at.active(), ControllerType::cgt);
+  EXPECT_EQ(below.active(), ControllerType::ncgt);
   at.update(0, 0, vec({0, 0}), one(0));
   below.update(0, 0, vec({0, 0}), one(0));
   EXPECT_EQ(at.gains().type, ControllerType::cgt);
@@ -292,7 +294,7 @@ TEST(SwitchingPolicy, BumplessAcrossASwitch) {
   EXPECT_LT(across, bound) << "jump without blend " << jump << ", gap " << gap;
   EXPECT_GT(jump, 10 * bound) << "the switch must matter for the test to mean anything";
   // At the switch sample the robot still applies the old controller's effort.
-  EXPECT_EQ(r.samples[ks].active, 2);
+  EXPECT_EQ(r.samples[ks].active, ControllerType::ncgt);
   EXPECT_NEAR((r.samples[ks].u_r - solve_cgt(g, r.samples[ks].alpha).u_r(r.samples[ks].z)).norm(),
               0, 1e-6 * r.samples[ks].u_r.norm());
   // Once blended, the new controller's effort alone.
@@ -327,11 +329,12 @@ TEST(SwitchingPolicy, HumanPlaysTheActiveGame) {
   // Row k: the human's effort is the active game's K_h (z - s_h) (direct solve, off-table).
   for (size_t k : {100u, 1500u}) {
     const Sample& s = r.samples[k];
-    const ControllerGains d = s.active == 0 ? solve_cgt(g, s.alpha) : solve_ncgt(g, s.alpha);
+    const ControllerGains d =
+        s.active == ControllerType::cgt ? solve_cgt(g, s.alpha) : solve_ncgt(g, s.alpha);
     EXPECT_NEAR((s.u_h - d.u_h(s.z)).norm(), 0, 1e-6 * d.u_h(s.z).norm() + 1e-12) << k;
   }
-  EXPECT_EQ(r.samples[100].active, 0);
-  EXPECT_EQ(r.samples[1500].active, 2);
+  EXPECT_EQ(r.samples[100].active, ControllerType::cgt);
+  EXPECT_EQ(r.samples[1500].active, ControllerType::ncgt);
 }
 
 TEST(SwitchingPolicy, RejectsEqualGames) {
@@ -355,7 +358,7 @@ TEST(MakeRobotPolicy, FixedForConstantAlphaElseArbitratedOrSwitching) {
   sc.controller.switching = true;  // constant alpha 0.3 < threshold: the robot leads, fixed
   p = make_robot_policy(sc, g);
   EXPECT_TRUE(p->fixed());
-  EXPECT_EQ(p->active(), 2);
+  EXPECT_EQ(p->active(), ControllerType::ncgt);
 
   sc.controller.arbitration = law(0.02, 0.05, 0.95, 0.5);
   p = make_robot_policy(sc, g);

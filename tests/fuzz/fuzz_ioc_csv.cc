@@ -4,6 +4,7 @@
 #include "controllers/game.h"
 #include "fuzz_common.h"
 #include "human_models/ioc.h"
+#include "io/ioc_csv.h"
 
 namespace {
 

@@ -1,7 +1,7 @@
 // Fuzz target: the IOC fit-file reader (read_ioc_fit). Errors must be InputErrors; a file that
 // reads has finite weights of matching sizes.
 #include "fuzz_common.h"
-#include "human_models/ioc.h"
+#include "scenario/ioc_fit_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

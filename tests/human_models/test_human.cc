@@ -10,6 +10,7 @@
 #include "closed_loop.h"
 #include "common/error.h"
 #include "human_models/human.h"
+#include "runner/from_scenario.h"
 
 namespace phrisim {
 namespace {
@@ -22,7 +23,7 @@ struct World {
 };
 
 Human make(const HumanSpec& spec, const World& s = World{}) {
-  return Human(spec, s.g, s.robot, kDt);
+  return Human(spec, s.g, s.robot, kDt, fitted_weights(spec));
 }
 
 // A state at which the law is `u` (1 DOF): z = s + [u / -K(0), 0].

@@ -10,6 +10,9 @@
 #include "common/error.h"
 #include "common/numfmt.h"
 #include "human_models/ioc.h"
+#include "io/ioc_csv.h"
+#include "runner/from_scenario.h"
+#include "scenario/ioc_fit_file.h"
 
 namespace phrisim {
 namespace {

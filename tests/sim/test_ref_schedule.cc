@@ -14,6 +14,7 @@
 #include "common/error.h"
 #include "controllers/arbitration.h"
 #include "human_models/human.h"
+#include "runner/from_scenario.h"
 #include "runner/runner.h"
 #include "scenario/loader.h"
 #include "sim/linear_engine.h"

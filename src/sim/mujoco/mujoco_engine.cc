@@ -14,7 +14,7 @@ using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 
 // The task axes of the scenario: sim.axis in 1 DOF, sim.axes otherwise.
-std::vector<std::string> task_axis_names(const Scenario& sc) {
+std::vector<std::string> task_axis_names(const SimSetup& sc) {
   const int n = sc.dof();
   if (n == 1) return {sc.sim.axis};
   if (static_cast<int>(sc.sim.axes.size()) != n)
@@ -92,7 +92,7 @@ void check_sensor(const SensorSpec& s) {
 
 }  // namespace
 
-MujocoEngine::MujocoEngine(std::shared_ptr<const MujocoScene> scene, const Scenario& sc,
+MujocoEngine::MujocoEngine(std::shared_ptr<const MujocoScene> scene, const SimSetup& sc,
                            const MujocoLimits& limits)
     : scene_(std::move(scene)),
       limits_(limits),
@@ -432,7 +432,7 @@ std::vector<double> MujocoEngine::joint_positions() const {
 }
 
 std::unique_ptr<Engine> make_mujoco_engine(std::shared_ptr<const MujocoScene> scene,
-                                           const Scenario& sc) {
+                                           const SimSetup& sc) {
   return std::make_unique<MujocoEngine>(std::move(scene), sc);
 }
 

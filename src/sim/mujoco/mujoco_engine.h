@@ -31,11 +31,11 @@
 
 #include <Eigen/Dense>
 
-#include "scenario/scenario.h"
 #include "sim/admittance.h"
 #include "sim/engine.h"
 #include "sim/mujoco/mujoco_messages.h"
 #include "sim/mujoco/mujoco_scene.h"
+#include "sim/sim_spec.h"
 
 namespace phrisim {
 
@@ -55,7 +55,7 @@ class MujocoEngine : public Engine {
  public:
   // Throws InputError for a scenario this engine cannot run (axes that do not match the DOF,
   // bad sensor keys) and RunError when the start state cannot be reached.
-  MujocoEngine(std::shared_ptr<const MujocoScene> scene, const Scenario& sc,
+  MujocoEngine(std::shared_ptr<const MujocoScene> scene, const SimSetup& sc,
                const MujocoLimits& limits = {});
 
   int dof() const override { return n_; }
@@ -135,6 +135,6 @@ class MujocoEngine : public Engine {
 };
 
 std::unique_ptr<Engine> make_mujoco_engine(std::shared_ptr<const MujocoScene> scene,
-                                           const Scenario& sc);
+                                           const SimSetup& sc);
 
 }  // namespace phrisim

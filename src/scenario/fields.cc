@@ -1,0 +1,380 @@
+// The scenario's field table: each key once, with its member, type, default (the spec
+// struct's member initialiser, or the table's pos/vel for dof-sized values), unit, range and
+// doc, and the constraints between keys right after the keys they involve. The loader, the
+// emitter, the difference, the schema and the doc's key tables are all derived from here.
+//
+// To add a key: one line in the section's visit_* function below (and the member in its
+// room's spec struct); regenerate docs/scenarios.md (docs/architecture.md says how).
+#include "scenario/fields.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "common/numfmt.h"
+#include "scenario/convert.h"
+#include "scenario/yaml_tree.h"
+
+namespace phrisim::scenario_detail {
+
+const char* const kExtendsKey = "extends";
+const char* const kSweepKey = "sweep";
+
+namespace {
+
+constexpr double kMaxSteps = 1e8;
+constexpr double kGridTol = 1e-9;  // relative tolerance of "a whole number of steps"
+
+// Whole multiple k >= 1 of `step` within the grid tolerance.
+bool whole_multiple(double value, double step) {
+  const double r = value / step;
+  const double k = std::round(r);
+  return k >= 1 && std::abs(r - k) <= kGridTol * r;
+}
+
+Size dof_size(int n) { return Size{n, 1, "plant.dof = " + std::to_string(n)}; }
+Size state_size(int n) { return Size{2 * n, 2, "2 * plant.dof = " + std::to_string(2 * n)}; }
+
+const char* const kSafeName = "(expected letters, digits, _ . -)";
+
+void visit_plant(FieldVisitor& v, Plant& p) {
+  int n = p.M.size() ? p.dof() : 1;
+  v.integer("dof", n, 1, 6, {"", "Not inferred from the matrices."});
+  const Size nn = dof_size(n);
+  v.matrix("M", p.M, nn, Definite::spd, 10.0, 0.0, {"kg"});
+  v.matrix("D", p.D, nn, Definite::psd, 25.0, 0.0, {"N s/m"});
+  v.matrix("K", p.K, nn, Definite::psd, 0.0, 0.0, {"N/m"});
+}
+
+void visit_task(FieldVisitor& v, TaskSpec& t, int n) {
+  const Size n2 = state_size(n);
+  v.state_vector("z0", t.z0, n2, 0.0, {"m, m/s", "the start state"});
+  v.state_vector("ref_h", t.ref_h, n2, 1.0, {"m, m/s", "the human's target (paper: `[1, 0]`)"});
+  v.state_vector("ref_r", t.ref_r, n2, 0.5, {"m, m/s", "the robot's target (paper: `[0.5, 0]`)"});
+  v.vector_schedule("ref_h_schedule", t.ref_h_schedule, n2, "ref_h", Range::positive,
+                    {"s; m, m/s", "the human's target from each t on (see below)", "`[]` (none)"});
+}
+
+void visit_weights(FieldVisitor& v, Weights& w, int n) {
+  const Size nn = dof_size(n), n2 = state_size(n);
+  v.matrix("Qhh", w.Qhh, n2, Definite::psd, 1.0, 1e-4, {});
+  v.matrix("Qhr", w.Qhr, n2, Definite::psd, 0.0, 0.0, {});
+  v.matrix("Qrh", w.Qrh, n2, Definite::psd, 0.0, 0.0, {});
+  v.matrix("Qrr", w.Qrr, n2, Definite::psd, 1.0, 1e-4, {});
+  v.matrix("Rh", w.Rh, nn, Definite::spd, 5e-4, 0.0, {});
+  v.matrix("Rr", w.Rr, nn, Definite::spd, 5e-4, 0.0, {});
+  v.matrix("Rhr", w.Rhr, nn, Definite::psd, 0.0, 0.0,
+           {"", "NCGT cross weight (the human's cost of the robot's effort); 0 = none"});
+  v.matrix("Rrh", w.Rrh, nn, Definite::psd, 0.0, 0.0,
+           {"", "NCGT cross weight (the robot's cost of the human's effort); 0 = none"});
+}
+
+void visit_arbitration(FieldVisitor& v, ArbitrationSpec& a, const ControllerSpec& c) {
+  std::string law = a.law;
+  v.choice("law", law, {"force"}, {});
+  a.law = law;
+  v.number("gain", a.gain, Range::nonneg, Inf::no, {"1/(N s)"});
+  v.number("alpha_min", a.alpha_min, Range::open01, Inf::no, {});
+  v.number("alpha_max", a.alpha_max, Range::open01, Inf::no, {"", "`>= alpha_min`"});
+  v.number("rate_limit", a.rate_limit, Range::positive, Inf::allowed, {"1/s"});
+  v.check([&](const CheckContext& k) {
+    const std::string sec = "controller.arbitration";
+    if (a.alpha_min > a.alpha_max)
+      k.fail(k.first_of({k.node("alpha_max"), k.node("alpha_min")}),
+             sec + ".alpha_max must be >= alpha_min (got alpha_min = " + fmt_double(a.alpha_min) +
+                 ", alpha_max = " + fmt_double(a.alpha_max) + ")");
+    if (!c.alpha_schedule.empty())
+      k.fail(nullptr, sec +
+                          " starts from a number controller.alpha (expected a number, not a "
+                          "schedule, in controller.alpha)");
+  });
+}
+
+void visit_switching(FieldVisitor& v, SwitchingSpec& s) {
+  v.game("human_leads", s.human_leads, {});
+  v.game("robot_leads", s.robot_leads,
+         {"",
+          "with `type: switching` it must differ from "
+          "`human_leads`"});
+  v.number("threshold", s.threshold, Range::open01, Inf::no, {});
+  v.number("hysteresis", s.hysteresis, Range::nonneg, Inf::no,
+           {"", "a half-width; `threshold +- hysteresis` inside (0, 1)"});
+  v.number("blend", s.blend, Range::nonneg, Inf::no, {"s"});
+  v.check([&](const CheckContext& k) {
+    if (!(s.threshold - s.hysteresis > 0 && s.threshold + s.hysteresis < 1))
+      k.fail(k.first_of({k.node("hysteresis"), k.node("threshold")}),
+             "controller.switching: threshold +- hysteresis must stay in (0, 1), else a role is "
+             "never reached (got threshold = " +
+                 fmt_double(s.threshold) + ", hysteresis = " + fmt_double(s.hysteresis) + ")");
+  });
+}
+
+void visit_controller(FieldVisitor& v, ControllerSpec& c) {
+  std::string type = c.switching ? "switching" : to_string(c.type);
+  v.choice("type", type, {"cgt", "lqr", "ncgt", "switching"},
+           {"", "with `switching` the typed type is the controller active at t = 0"});
+  c.switching = type == "switching";
+  if (!c.switching) c.type = *controller_type_from_string(type);
+  v.number_or_schedule("alpha", c.alpha, c.alpha_schedule, Range::open01, Range::nonneg,
+                       " (an arbitration law goes under controller.arbitration)",
+                       {"",
+                        "or a schedule `[[t, alpha], ...]` (t >= 0 s, piecewise linear, "
+                        "held outside); the typed alpha is then its first value"});
+  v.optional_section("arbitration", c.arbitration.enabled,
+                     {"", "writing it turns the force law on; needs a number `alpha`", "absent"},
+                     [&] { visit_arbitration(v, c.arbitration, c); });
+  v.section("switching", {"", "used when `type: switching`"},
+            [&] { visit_switching(v, c.switch_spec); });
+  v.check([&](const CheckContext& k) {
+    const SwitchingSpec& S = c.switch_spec;
+    if (c.switching && S.human_leads == S.robot_leads)
+      k.fail(k.first_of({k.node_at({"controller", "switching", "robot_leads"}),
+                         k.node_at({"controller", "switching", "human_leads"}), k.node("switching"),
+                         k.node("type")}),
+             "controller.switching: human_leads and robot_leads must differ with type: "
+             "switching (both are " +
+                 std::string(to_string(S.human_leads)) + "; nothing to switch)");
+    if (!c.switching) return;
+    // The controller active at t = 0 (interface.md: the human leads iff alpha >= threshold).
+    double a0 = c.alpha;
+    if (c.arbitration.enabled)
+      a0 = std::clamp(a0, c.arbitration.alpha_min, c.arbitration.alpha_max);
+    c.type = a0 >= S.threshold ? S.human_leads : S.robot_leads;
+  });
+}
+
+void visit_noise(FieldVisitor& v, NoiseSpec& s) {
+  v.number("std", s.std, Range::nonneg, Inf::no, {"N"});
+  std::string kind = s.kind == NoiseSpec::Kind::ou ? "ou" : "white";
+  v.choice("kind", kind, {"white", "ou"}, {});
+  s.kind = kind == "ou" ? NoiseSpec::Kind::ou : NoiseSpec::Kind::white;
+  v.number("tau", s.tau, Range::positive, Inf::no, {"s", "OU correlation time"});
+  v.seed("seed", s.seed, {});
+}
+
+void visit_belief(FieldVisitor& v, BeliefSpec& b) {
+  v.optional_game("type", b.type, {"", "", "the robot's controller"});
+  v.optional_number("alpha", b.alpha, Range::open01, {"", "", "the robot's alpha"});
+}
+
+void check_fit(const CheckContext& k, const HumanSpec& h) {
+  if (h.model != "ioc") return;
+  const YNode* fit = k.node("fit");
+  if (h.fit.empty())
+    k.fail(k.first_of({fit, k.node("model")}),
+           "human.model: ioc needs human.fit (expected the path of a fit file written by "
+           "`phrisim ioc`)");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(h.fit, ec))
+    k.fail(fit, "human.fit: no such file '" + shorten(fit->text) + "' (resolved to " + h.fit +
+                    "; expected a fit file written by `phrisim ioc`)");
+}
+
+void visit_human(FieldVisitor& v, HumanSpec& h) {
+  v.choice("model", h.model, {"ideal", "ioc"}, {});
+  v.path("fit", h.fit, {"", "the fit file of `phrisim ioc`; required with `model: ioc`"});
+  v.check([&](const CheckContext& k) { check_fit(k, h); });
+  v.section("noise", {}, [&] { visit_noise(v, h.noise); });
+  v.number("delay", h.delay, Range::nonneg, Inf::no, {"s"});
+  v.number("lag", h.lag, Range::nonneg, Inf::no, {"s"});
+  v.number("saturation", h.saturation, Range::positive, Inf::allowed, {"N"});
+  v.number("rate_limit", h.rate_limit, Range::positive, Inf::allowed, {"N/s"});
+  v.section("belief", {"", "`{}`: the human believes what the robot runs"},
+            [&] { visit_belief(v, h.belief); });
+}
+
+void check_steps(const CheckContext& k, const SimSpec& s) {
+  const YNode *dur = k.node("duration"), *dt = k.node("dt");
+  const double steps = s.duration / s.dt;
+  if (s.dt > s.duration)
+    k.fail(k.first_of({dt, dur}),
+           "sim.dt must not exceed sim.duration (got dt = " + fmt_double(s.dt) +
+               " s, duration = " + fmt_double(s.duration) + " s)");
+  if (steps > kMaxSteps)
+    k.fail(k.first_of({dt, dur}),
+           "sim.duration / sim.dt is " + fmt_double(steps) + " steps (expected at most 1e8)");
+  if (!whole_multiple(s.duration, s.dt))
+    k.fail(k.first_of({dur, dt}),
+           "sim.duration must be a whole number of sim.dt steps (got duration / dt = " +
+               fmt_double(steps) + ")");
+}
+
+void check_output_dt(const CheckContext& k, SimSpec& s) {
+  if (!(s.output_dt > 0)) {
+    s.output_dt = s.dt;  // 0 (or absent) means dt; the typed value is always filled in
+    return;
+  }
+  const YNode* o = k.node("output_dt");
+  if (!whole_multiple(s.output_dt, s.dt))
+    k.fail(o,
+           "sim.output_dt must be a positive whole multiple of sim.dt, or 0 for sim.dt (got "
+           "output_dt / dt = " +
+               fmt_double(s.output_dt / s.dt) + ")");
+  if (!whole_multiple(s.duration, s.output_dt))
+    k.fail(o,
+           "sim.duration must be a whole number of sim.output_dt samples (got duration / "
+           "output_dt = " +
+               fmt_double(s.duration / s.output_dt) + ")");
+}
+
+// sim.axes defaults to [sim.axis] in 1 DOF, else the first n of x, y, z, rx, ry, rz; with more
+// than one DOF sim.axis is not used (files that set it for the linear engine stay valid).
+void check_axes(const CheckContext& k, SimSpec& s, int n) {
+  static const std::vector<std::string> names = {"x", "y", "z", "rx", "ry", "rz"};
+  const YNode* axes = k.node("axes");
+  if (!axes)
+    s.axes = n == 1 ? std::vector<std::string>{s.axis}
+                    : std::vector<std::string>(names.begin(), names.begin() + n);
+  else if (n == 1 && k.node("axis") && s.axes[0] != s.axis)
+    k.fail(axes, "sim.axes [" + s.axes[0] + "] contradicts sim.axis: " + s.axis +
+                     " (expected one of them, or the same axis)");
+  if (n == 1) s.axis = s.axes[0];  // the two agree in 1 DOF
+}
+
+void visit_sensor(FieldVisitor& v, SensorSpec& s) {
+  v.number("noise_std", s.noise_std, Range::nonneg, Inf::no, {"N"});
+  v.number("bias", s.bias, Range::any, Inf::no, {"N", "along the task axis"});
+  v.number("filter_tau", s.filter_tau, Range::nonneg, Inf::no,
+           {"s", "first-order low-pass; 0 = none"});
+  v.number("deadband", s.deadband, Range::nonneg, Inf::no, {"N"});
+  v.seed("seed", s.seed, {});
+}
+
+void visit_sim(FieldVisitor& v, SimSpec& s, int n) {
+  v.choice("engine", s.engine, {"linear", "mujoco"}, {});
+  v.number("duration", s.duration, Range::positive, Inf::no,
+           {"s", "a whole number of `dt` steps (within 1e-9 relative), `duration / dt <= 1e8`"});
+  v.number("dt", s.dt, Range::positive, Inf::no, {"s", "`<= duration`"});
+  v.check([&](const CheckContext& k) { check_steps(k, s); });
+  v.number("output_dt", s.output_dt, Range::nonneg, Inf::no,
+           {"s", "0 (means `dt`) or a whole multiple of `dt` dividing `duration`", "`dt`"});
+  v.check([&](const CheckContext& k) { check_output_dt(k, s); });
+  v.choice("axis", s.axis, {"x", "y", "z"},
+           {"", "MuJoCo 1-DOF task axis, base frame; not used with `plant.dof` > 1"});
+  v.name_list("axes", s.axes, {"x", "y", "z", "rx", "ry", "rz"}, dof_size(n), "axis",
+              {"",
+               "the MuJoCo task coordinates (positions m, rotation vector rad; base frame); "
+               "in 1 DOF it must agree with `axis`; the linear engine ignores it",
+               "`[axis]` in 1 DOF, else the first n of `[x, y, z, rx, ry, rz]`"});
+  v.check([&](const CheckContext& k) { check_axes(k, s, n); });
+  v.section("sensor", {}, [&] { visit_sensor(v, s.sensor); });
+}
+
+void visit_metrics(FieldVisitor& v, MetricsSpec& m, double duration) {
+  v.number_list(
+      "windows", m.windows, "times in (0, sim.duration]",
+      {"s", "each in (0, duration], strictly increasing; costs on each [0, T]", "`[duration]`"});
+  v.check([&](const CheckContext& k) {
+    const YNode* win = k.node("windows");
+    if (!win) {
+      m.windows = {duration};
+      return;
+    }
+    for (size_t i = 0; i < m.windows.size(); ++i) {
+      const YNode& item = win->items[i];
+      const std::string p = "metrics.windows[" + std::to_string(i) + "]";
+      const double T = m.windows[i];
+      if (!(T > 0 && T <= duration))
+        k.fail(&item, p + " must be in (0, sim.duration] = (0, " + fmt_double(duration) +
+                          "] (got " + shorten(item.text) + ")");
+      if (i > 0 && !(T > m.windows[i - 1]))
+        k.fail(&item, p + ": windows must increase strictly (got " + fmt_double(T) + " after " +
+                          fmt_double(m.windows[i - 1]) + ")");
+    }
+  });
+}
+
+// task.ref_h_schedule against the step grid: each entry takes effect at its own step, after
+// t = 0 (that target is task.ref_h) and before the last sample (whose efforts are never
+// applied: a change there would alter nothing but that row).
+void check_ref_h_schedule(const CheckContext& k, const Scenario& s) {
+  const YNode* sch = k.node_at({"task", "ref_h_schedule"});
+  const long steps = std::lround(s.sim.duration / s.sim.dt);
+  long prev_k = 0;
+  for (size_t i = 0; i < s.task.ref_h_schedule.size(); ++i) {
+    const YNode& tn = sch->items[i].items[0];
+    const std::string p = "task.ref_h_schedule[" + std::to_string(i) + "]";
+    const double t = s.task.ref_h_schedule[i].first;
+    const long step = ref_h_schedule_step(t, s.sim.dt);
+    if (step < 1)
+      k.fail(&tn, p + " time " + fmt_double(t) +
+                      " takes effect at t = 0 (the first step at or after it; expected at least "
+                      "sim.dt = " +
+                      fmt_double(s.sim.dt) + ", a target from t = 0 is task.ref_h)");
+    if (step >= steps)
+      k.fail(&tn, p + " time must be at most sim.duration - sim.dt = " +
+                      fmt_double(s.sim.duration - s.sim.dt) + " (got " + shorten(tn.text) +
+                      "; the first step at or after it is the last sample)");
+    if (i > 0 && step == prev_k)
+      k.fail(&tn, p + " takes effect at the same step as entry " + std::to_string(i - 1) +
+                      " (t = " + fmt_double(static_cast<double>(step) * s.sim.dt) +
+                      "; expected entries at least sim.dt = " + fmt_double(s.sim.dt) +
+                      " apart, the first step at or after t)");
+    prev_k = step;
+  }
+}
+
+void check_even(const CheckContext& k, const char* key, int value) {
+  if (value % 2 != 0)
+    k.fail(k.node(key), std::string("video.") + key + " must be even (got " + k.node(key)->text +
+                            "; H.264 in yuv420p needs even sizes)");
+}
+
+void visit_video(FieldVisitor& v, VideoSpec& s) {
+  v.boolean("enabled", s.enabled, {});
+  v.integer("width", s.width, 16, 8192, {"px", "even (H.264 yuv420p)"});
+  v.check([&](const CheckContext& k) { check_even(k, "width", s.width); });
+  v.integer("height", s.height, 16, 8192, {"px", "even"});
+  v.check([&](const CheckContext& k) { check_even(k, "height", s.height); });
+  v.number("fps", s.fps, Range::positive, Inf::no, {"1/s", "at most 1000"});
+  v.check([&](const CheckContext& k) {
+    if (s.fps > 1000)
+      k.fail(k.node("fps"), "video.fps must be in (0, 1000] (got " + k.node("fps")->text + ")");
+  });
+  v.choice("camera", s.camera, {"side", "top", "front", "ee", "track", "free"},
+           {"",
+            "the named cameras of the shipped scenes, `track` (follows the end effector) or "
+            "`free`"});
+  v.choice("backend", s.backend, {"osmesa", "egl"}, {});
+  v.choice("quality", s.quality, {"default", "fast", "high"}, {});
+}
+
+void check_name(const CheckContext& k, const Scenario& s) {
+  const YNode* n = k.node("name");
+  if (!n) return;
+  if (s.name.empty()) k.fail(n, std::string("name must not be empty ") + kSafeName);
+  if (!valid_name(s.name))
+    k.fail(n, "name '" + shorten(s.name) +
+                  "' is not a safe folder name (expected letters, digits and _ . - only, no "
+                  "'..', at most 200 characters)");
+}
+
+}  // namespace
+
+void visit_scenario(FieldVisitor& v, Scenario& s) {
+  v.check([&](const CheckContext& k) {
+    const YNode* n = k.node("name");
+    if (n && n->is_null()) k.fail(n, std::string("name must not be empty ") + kSafeName);
+  });
+  v.text("name", s.name,
+         {"",
+          "letters, digits, `_ . -` only; no `..`; not `.`; 1..200 characters; names the "
+          "results folder",
+          "the file's stem if it is a valid name, else `scenario`"});
+  v.check([&](const CheckContext& k) { check_name(k, s); });
+  v.text("description", s.description, {"", "free text"});
+  v.loader_key(kExtendsKey, "string", {"", "a base scenario, relative to this file", "none"});
+  v.section("plant", {}, [&] { visit_plant(v, s.plant); });
+  v.section("task", {}, [&] { visit_task(v, s.task, s.dof()); });
+  v.section("weights", {}, [&] { visit_weights(v, s.weights, s.dof()); });
+  v.section("controller", {}, [&] { visit_controller(v, s.controller); });
+  v.section("human", {}, [&] { visit_human(v, s.human); });
+  v.section("sim", {}, [&] { visit_sim(v, s.sim, s.dof()); });
+  v.section("metrics", {}, [&] { visit_metrics(v, s.metrics, s.sim.duration); });
+  v.check([&](const CheckContext& k) { check_ref_h_schedule(k, s); });
+  v.section("video", {}, [&] { visit_video(v, s.video); });
+  v.loader_key(kSweepKey, "map", {"", "dotted key -> list of values (see below)", "none"});
+}
+
+}  // namespace phrisim::scenario_detail

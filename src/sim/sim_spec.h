@@ -1,0 +1,74 @@
+// What the sim room reads of a scenario: the plant, the task (start state, references, the
+// human's target schedule), the run settings (engine, step, axes, sensor) and the cost windows.
+// The scenario composes these (a Scenario is a SimSetup plus names, weights, players, video);
+// the sim room never sees a YAML key.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "common/types.h"
+#include "controllers/game.h"
+
+namespace phrisim {
+
+struct TaskSpec {
+  // 2n each; defaults (the paper's): z0 = 0, ref_h = [1 (n times), 0 (n times)],
+  // ref_r = [0.5 (n times), 0 (n times)].
+  Vec z0, ref_h, ref_r;
+  // task.ref_h_schedule [[t, ref_h], ...]: the human's target is ref_h from t on (piecewise
+  // constant; task.ref_h before the first entry). Times strictly increasing, each in
+  // (0, duration - dt] and on its own step (see ref_h_schedule_step). Empty = no schedule.
+  std::vector<std::pair<double, Vec>> ref_h_schedule;
+};
+
+// The step at which a ref_h_schedule entry of time t takes effect: the first sample at or
+// after t on the step grid, k = ceil(t / dt), with t a rounding error (1e-9 relative) past a
+// grid point counting as on it (3.0 / 0.001 = 2999.9999999999995 is step 3000).
+inline long ref_h_schedule_step(double t, double dt) {
+  const double steps = t / dt;
+  return static_cast<long>(std::ceil(steps - 1e-9 * std::max(1.0, steps)));
+}
+
+// Force/torque sensor imperfections for the MuJoCo engine (default off).
+struct SensorSpec {
+  double noise_std = 0.0;   // N
+  double bias = 0.0;        // N, along the task axis
+  double filter_tau = 0.0;  // s, first-order low-pass; 0 = none
+  double deadband = 0.0;    // N
+  uint64_t seed = 2;
+};
+
+struct SimSpec {
+  std::string engine = "linear";  // linear | mujoco
+  double duration = 10.0;         // s
+  double dt = 0.001;              // s
+  double output_dt = 0.0;         // s; 0 = dt (the loader always fills in the value it means)
+  std::string axis = "x";         // mujoco, 1-DOF task: x | y | z (base frame)
+  // mujoco: the task coordinates, one per DOF (base frame): x y z = position, rx ry rz = the
+  // rotation vector of the orientation relative to the start pose. The loader fills it in
+  // ([axis] in 1 DOF); the engine reads `axis` in 1 DOF and `axes` otherwise.
+  std::vector<std::string> axes = {"x"};
+  SensorSpec sensor;
+};
+
+struct MetricsSpec {
+  std::vector<double> windows;  // cost windows [0, T]; default {duration}
+};
+
+// Everything the engines and the step loop need. Scenario derives from it, so a Scenario is
+// passed wherever a SimSetup is asked for.
+struct SimSetup {
+  Plant plant;
+  TaskSpec task;
+  SimSpec sim;
+  MetricsSpec metrics;
+
+  int dof() const { return plant.dof(); }
+  double output_dt() const { return sim.output_dt > 0 ? sim.output_dt : sim.dt; }
+};
+
+}  // namespace phrisim
