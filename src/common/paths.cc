@@ -36,4 +36,15 @@ fs::path data_dir() {
 
 fs::path models_dir() { return data_dir() / "models"; }
 
+std::ifstream open_input_file(const std::filesystem::path& path, const std::string& kind,
+                              const std::string& what) {
+  const std::string file = path.string();
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(SourceLoc{file, 0, 0}, "is a directory, not a " + kind);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(SourceLoc{file, 0, 0}, "cannot open the " + what);
+  return in;
+}
+
 }  // namespace phrisim

@@ -9,6 +9,7 @@
 
 #include "common/error.h"
 #include "common/numfmt.h"
+#include "common/paths.h"
 
 namespace phrisim {
 
@@ -47,11 +48,7 @@ std::vector<Field> split_fields(std::string_view line) {
 
 IocData read_ioc_csv(const std::filesystem::path& csv) {
   const std::string file = csv.string();
-  std::error_code ec;
-  if (std::filesystem::is_directory(csv, ec))
-    throw InputError(SourceLoc{file, 0, 0}, "is a directory, not a CSV file");
-  std::ifstream in(csv, std::ios::binary);
-  if (!in) throw InputError(SourceLoc{file, 0, 0}, "cannot open the data file");
+  std::ifstream in = open_input_file(csv, "CSV file", "data file");
 
   std::string line;
   int line_no = 0;

@@ -11,7 +11,7 @@ add_library(phrisim_render
   video_recorder.cc)
 target_include_directories(phrisim_render PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(phrisim_render
-  PUBLIC phrisim_common Eigen3::Eigen
+  PUBLIC phrisim_common phrisim_controllers Eigen3::Eigen
   PRIVATE mujoco::mujoco PkgConfig::LIBAV Threads::Threads ${CMAKE_DL_LIBS})
 target_include_directories(phrisim_render SYSTEM PRIVATE ${OSMESA_INCLUDE_DIRS})
 phrisim_warnings(phrisim_render)

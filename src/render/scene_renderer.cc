@@ -96,19 +96,6 @@ int body_id(const mjModel* m, std::initializer_list<const char*> names) {
 
 double norm(const Vec& v) { return v.size() ? v.norm() : 0.0; }
 
-// controllers/game.h's to_string, without linking the controllers here.
-const char* controller_name(ControllerType active) {
-  switch (active) {
-    case ControllerType::cgt:
-      return "cgt";
-    case ControllerType::lqr:
-      return "lqr";
-    case ControllerType::ncgt:
-      return "ncgt";
-  }
-  return "?";
-}
-
 }  // namespace
 
 void flip_rows(const uint8_t* bottom_up, uint8_t* top_down, int width, int height) {
@@ -333,7 +320,7 @@ struct SceneRenderer::Impl {
   }
 
   void draw_text(const Sample& s) {
-    const char* ctrl = controller_name(s.active);
+    const char* ctrl = to_string(s.active);
     // 1 DOF: the signed value; more: the size of the force along the drawn (position) axes, so
     // torques about rotation axes (N m) are not mixed into a number in N.
     const double fh = s.f_meas.size() == 1 ? s.f_meas[0] : force_norm(s.f_meas);

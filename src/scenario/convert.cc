@@ -99,20 +99,6 @@ NumStatus parse_number(const std::string& text, double& out) {
   return NumStatus::ok;
 }
 
-const char* range_text(Range r) {
-  switch (r) {
-    case Range::any:
-      return "a number";
-    case Range::positive:
-      return "> 0";
-    case Range::nonneg:
-      return ">= 0";
-    case Range::open01:
-      return "in (0, 1)";
-  }
-  return "";
-}
-
 bool in_range(double v, Range r) {
   switch (r) {
     case Range::any:

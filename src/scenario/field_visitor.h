@@ -24,6 +24,21 @@ enum class Range { any, positive, nonneg, open01 };
 enum class Inf { no, allowed };  // whether a number key accepts .inf
 enum class Definite { spd, psd };
 
+// What a value in `r` is, for messages: "a number", "> 0", ">= 0", "in (0, 1)".
+inline const char* range_text(Range r) {
+  switch (r) {
+    case Range::any:
+      return "a number";
+    case Range::positive:
+      return "> 0";
+    case Range::nonneg:
+      return ">= 0";
+    case Range::open01:
+      return "in (0, 1)";
+  }
+  return "";
+}
+
 // A key's unit ("" when it has none) and notes beyond its type, default and range.
 struct Doc {
   const char* unit = "";

@@ -12,6 +12,7 @@
 
 #include "common/error.h"
 #include "common/numfmt.h"
+#include "common/paths.h"
 
 namespace phrisim {
 
@@ -175,11 +176,7 @@ namespace {
 // The parsed document of a fit file (not empty); InputError for an unreadable file or bad YAML.
 YAML::Node load_fit_document(const std::filesystem::path& path) {
   const std::string file = path.string();
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError(SourceLoc{file, 0, 0}, "is a directory, not a fit file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(SourceLoc{file, 0, 0}, "cannot open the IOC fit file");
+  std::ifstream in = open_input_file(path, "fit file", "IOC fit file");
   std::ostringstream ss;
   ss << in.rdbuf();
   const std::string text = ss.str();

@@ -16,18 +16,11 @@ std::string code(const std::string& s) { return "`" + s + "`"; }
 
 std::string num(double x) { return yaml_number(x); }
 
+// The doc's words for a range: range_text in code quotes, "any finite", "(0, 1)".
 std::string range_words(Range r) {
-  switch (r) {
-    case Range::any:
-      return "any finite";
-    case Range::positive:
-      return "`> 0`";
-    case Range::nonneg:
-      return "`>= 0`";
-    case Range::open01:
-      return "(0, 1)";
-  }
-  return "";
+  if (r == Range::any) return "any finite";
+  if (r == Range::open01) return "(0, 1)";
+  return code(range_text(r));
 }
 
 std::string words(std::initializer_list<const char*> values) {

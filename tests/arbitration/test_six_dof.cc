@@ -11,6 +11,7 @@
 #include "sim/linear_engine.h"
 #include "sim/loop.h"
 #include "support/games.h"
+#include "support/loops.h"
 
 namespace phrisim {
 namespace {
@@ -18,18 +19,7 @@ namespace {
 using support::cartesian6_scenario;
 using support::game_of;
 
-Vec final_state(const Scenario& sc, const Game& g, const ControllerGains& k, double dt,
-                bool closed) {
-  Scenario s = sc;
-  s.sim.dt = dt;
-  Human human(s.human, g, k, dt);
-  LinearEngine e(s.plant, s.task.z0, dt);
-  LoopOutputs out;
-  const LoopResult r =
-      closed ? run_closed_form(s, g, k, human, out) : run_stepped(s, g, k, human, e, out);
-  EXPECT_TRUE(r.ok) << r.reason;
-  return r.metrics.final_state;
-}
+using support::final_state;
 
 TEST(SixDof, SteppedLoopConvergesToTheClosedFormForEveryController) {
   Scenario sc = cartesian6_scenario();

@@ -8,6 +8,7 @@
 #include "sim/linear_engine.h"
 #include "sim/loop.h"
 #include "support/games.h"
+#include "support/loops.h"
 
 namespace phrisim {
 namespace {
@@ -103,15 +104,7 @@ TEST(SteppedLoop, ConvergesToTheClosedFormAsTheStepShrinks) {
   const Game g = plain_game(sc);
   const ControllerGains k = hand_gains(g);
   auto final_of = [&](double dt, bool closed) {
-    Scenario s = sc;
-    s.sim.dt = dt;
-    Human human(s.human, g, k, dt);
-    LinearEngine e(s.plant, s.task.z0, dt);
-    LoopOutputs out;
-    const LoopResult r =
-        closed ? run_closed_form(s, g, k, human, out) : run_stepped(s, g, k, human, e, out);
-    EXPECT_TRUE(r.ok);
-    return r.metrics.final_state;
+    return support::final_state(sc, g, k, dt, closed);
   };
   const Vec exact = final_of(1e-3, true);
   const double e1 = (final_of(1e-3, false) - exact).norm();
