@@ -21,9 +21,10 @@
 #include "common/error.h"
 #include "common/numfmt.h"
 #include "common/suggest.h"
-#include "human_models/ioc.h"
+#include "runner/from_scenario.h"
 #include "runner/runner.h"
 #include "runner/stop_signals.h"
+#include "scenario/ioc_fit_file.h"
 #include "sim/mujoco/mujoco_scene.h"
 
 namespace phrisim {

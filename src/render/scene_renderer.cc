@@ -96,19 +96,6 @@ int body_id(const mjModel* m, std::initializer_list<const char*> names) {
 
 double norm(const Vec& v) { return v.size() ? v.norm() : 0.0; }
 
-const char* controller_name(int active) {
-  switch (active) {
-    case 0:
-      return "cgt";
-    case 1:
-      return "lqr";
-    case 2:
-      return "ncgt";
-    default:
-      return "?";
-  }
-}
-
 }  // namespace
 
 void flip_rows(const uint8_t* bottom_up, uint8_t* top_down, int width, int height) {
@@ -333,7 +320,7 @@ struct SceneRenderer::Impl {
   }
 
   void draw_text(const Sample& s) {
-    const char* ctrl = controller_name(s.active);
+    const char* ctrl = to_string(s.active);
     // 1 DOF: the signed value; more: the size of the force along the drawn (position) axes, so
     // torques about rotation axes (N m) are not mixed into a number in N.
     const double fh = s.f_meas.size() == 1 ? s.f_meas[0] : force_norm(s.f_meas);
