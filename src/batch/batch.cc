@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <ctime>
 #include <deque>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <regex>
@@ -97,20 +98,16 @@ std::vector<std::string> folders_of(const LoadedScenario& f) {
   return folders;
 }
 
+// Two files of one batch with one `name` would share DIR/<name>/ (reserved names are refused
+// by the loader, with their line and column).
 void check_names(const std::vector<LoadedScenario>& files) {
-  static const std::regex shard_manifest(R"(^shard-\d+-of-\d+\.json$)");
-  std::set<std::string> seen;
+  std::map<std::string, std::string> seen;  // name -> file
   for (const LoadedScenario& f : files) {
-    // The batch's own names, its folders' siblings, hidden markers and writers' temporaries.
-    const bool temporary = f.name.find(kTempMarker) != std::string::npos ||
-                           (f.name.size() >= 5 && f.name.ends_with(".part"));
-    if (f.name == "report.md" || f.name == "plots" || f.name.front() == '.' || temporary ||
-        std::regex_match(f.name, shard_manifest))
-      throw InputError(f.path + ": error: the name '" + f.name +
-                       "' is reserved for the batch's own files (choose another `name`)");
-    if (!seen.insert(f.name).second)
+    const auto [it, fresh] = seen.emplace(f.name, f.path);
+    if (!fresh)
       throw InputError(f.path + ": error: another file of this batch has the name '" + f.name +
-                       "' (a batch puts each file's results under DIR/<name>/)");
+                       "' (" + it->second +
+                       "; a batch puts each file's results under DIR/<name>/)");
   }
 }
 

@@ -176,7 +176,7 @@ std::string md_cell(const std::string& s) {
 
 std::string number_cell(const json& j, const char* key) {
   if (!j.contains(key) || !j[key].is_number()) return "";
-  return fmt_double(j[key].get<double>());
+  return fmt_readable(j[key].get<double>());
 }
 
 // Runs /usr/bin/python3 scripts/plot_batch.py ROOT NAME... ; true when it exited 0.

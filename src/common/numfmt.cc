@@ -43,6 +43,12 @@ std::string fmt_short(double x) {
   return buf;
 }
 
+std::string fmt_readable(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
 std::string dims(Eigen::Index rows, Eigen::Index cols) {
   return std::to_string(rows) + "x" + std::to_string(cols);
 }

@@ -16,6 +16,9 @@ void append_double(std::string& out, double x);
 std::string yaml_number(double x);
 // Three significant digits ("%.3g"), for messages.
 std::string fmt_short(double x);
+// Six significant digits ("%.6g"): numbers for people to read (report.md, index.csv's metric
+// columns); trajectory.csv and summary.json keep fmt_double's round-trip precision.
+std::string fmt_readable(double x);
 // "ROWSxCOLS", for messages about sizes.
 std::string dims(Eigen::Index rows, Eigen::Index cols);
 inline std::string dims(const Mat& m) { return dims(m.rows(), m.cols()); }

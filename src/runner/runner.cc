@@ -327,9 +327,9 @@ void write_index(const LoadedScenario& file, const std::vector<PointOutcome>& ou
   csv += ",status";
   for (const std::string& w : windows) csv += ",J_h_" + w + ",J_r_" + w;
   csv += ",E_u,settling_time,overshoot_pct,reason\n";
-  auto number = [&](const json& j, const char* key) {
+  auto number = [&](const json& j, const char* key) {  // for reading: 6 significant digits
     if (!j.contains(key) || !j[key].is_number()) return std::string();
-    return fmt_double(j[key].get<double>());
+    return fmt_readable(j[key].get<double>());
   };
   auto quoted = [](const std::string& s) {
     std::string q = "\"";

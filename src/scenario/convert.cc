@@ -1,5 +1,7 @@
 #include "scenario/convert.h"
 
+#include <cstdio>
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <charconv>
@@ -24,7 +26,21 @@ bool valid_name(const std::string& name) {
   return true;
 }
 
-std::string shorten(const std::string& s) { return s.size() <= 40 ? s : s.substr(0, 37) + "..."; }
+std::string shorten(const std::string& s) {
+  // Control characters (a NUL would cut the message short) shown as \xNN.
+  std::string out;
+  for (size_t i = 0; i < s.size() && out.size() < 40; ++i) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    if (c < 0x20 || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    } else {
+      out += s[i];
+    }
+  }
+  return out.size() < 40 || s.size() <= 40 ? out : out.substr(0, 37) + "...";
+}
 
 namespace {
 

@@ -7,6 +7,8 @@
 // room's spec struct); regenerate docs/scenarios.md (docs/architecture.md says how).
 #include "scenario/fields.h"
 
+#include <regex>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -277,7 +279,10 @@ void visit_metrics(FieldVisitor& v, MetricsSpec& m, double duration) {
       const double T = m.windows[i];
       if (!(T > 0 && T <= duration))
         k.fail(&item, p + " must be in (0, sim.duration] = (0, " + fmt_double(duration) +
-                          "] (got " + shorten(item.text) + ")");
+                          "] (got " + shorten(item.text) +
+                          "; a shortened run needs its windows too, e.g. --set "
+                          "'metrics.windows=[" +
+                          fmt_double(duration) + "]')");
       if (i > 0 && !(T > m.windows[i - 1]))
         k.fail(&item, p + ": windows must increase strictly (got " + fmt_double(T) + " after " +
                           fmt_double(m.windows[i - 1]) + ")");
@@ -327,10 +332,11 @@ void visit_video(FieldVisitor& v, VideoSpec& s) {
   v.check([&](const CheckContext& k) { check_even(k, "width", s.width); });
   v.integer("height", s.height, 16, 8192, {"px", "even"});
   v.check([&](const CheckContext& k) { check_even(k, "height", s.height); });
-  v.number("fps", s.fps, Range::positive, Inf::no, {"1/s", "at most 1000"});
+  v.number("fps", s.fps, Range::positive, Inf::no, {"1/s", "in [0.1, 1000]"});
   v.check([&](const CheckContext& k) {
-    if (s.fps > 1000)
-      k.fail(k.node("fps"), "video.fps must be in (0, 1000] (got " + k.node("fps")->text + ")");
+    if (s.fps > 1000 || s.fps < 0.1)
+      k.fail(k.node("fps"),
+             "video.fps must be in [0.1, 1000] (got " + shorten(k.node("fps")->text) + ")");
   });
   v.choice("camera", s.camera, {"side", "top", "front", "ee", "track", "free"},
            {"",
@@ -348,6 +354,25 @@ void check_name(const CheckContext& k, const Scenario& s) {
     k.fail(n, "name '" + shorten(s.name) +
                   "' is not a safe folder name (expected letters, digits and _ . - only, no "
                   "'..', at most 200 characters)");
+  // The names a batch folder keeps for itself (report, plots, markers, writers' temporaries).
+  static const std::regex shard_manifest(R"(^shard-\d+-of-\d+\.json(\.part)?$)");
+  const bool temporary = s.name.find(".part-") != std::string::npos ||
+                         (s.name.size() >= 5 && s.name.ends_with(".part"));
+  if (s.name == "report.md" || s.name == "plots" || s.name.front() == '.' || temporary ||
+      std::regex_match(s.name, shard_manifest))
+    k.fail(n, "name '" + shorten(s.name) +
+                  "' is reserved for a batch folder's own files (expected another name: not "
+                  "report.md, plots, shard-*-of-*.json, a name starting with '.' or a *.part "
+                  "temporary)");
+}
+
+// What the sampled loop can hold: a human delay of at most 1e7 steps of sim.dt.
+void check_delay(const CheckContext& k, const Scenario& s) {
+  if (s.human.delay / s.sim.dt > 1e7)
+    k.fail(k.node_at({"human", "delay"}),
+           "human.delay = " + fmt_short(s.human.delay) +
+               " s is more than 1e7 steps of sim.dt (expected delay <= " +
+               fmt_short(1e7 * s.sim.dt) + " s)");
 }
 
 }  // namespace
@@ -373,6 +398,7 @@ void visit_scenario(FieldVisitor& v, Scenario& s) {
   v.section("sim", {}, [&] { visit_sim(v, s.sim, s.dof()); });
   v.section("metrics", {}, [&] { visit_metrics(v, s.metrics, s.sim.duration); });
   v.check([&](const CheckContext& k) { check_ref_h_schedule(k, s); });
+  v.check([&](const CheckContext& k) { check_delay(k, s); });
   v.section("video", {}, [&] { visit_video(v, s.video); });
   v.loader_key(kSweepKey, "map", {"", "dotted key -> list of values (see below)", "none"});
 }
