@@ -1,40 +1,41 @@
 #!/usr/bin/python3
-"""Plots of a phrisim batch for report.md: for each file with a sweep, the costs per point.
+"""The plots of a phrisim batch's report.md: for each file with a sweep, its costs per point.
 
-Usage: plot_batch.py BATCH_DIR NAME...   (reads BATCH_DIR/NAME/index.csv,
-writes BATCH_DIR/plots/NAME.png). Exit 3 when matplotlib is not available.
-When the sweep has a numeric key, the costs are drawn against it with one line per value of
-the other keys; otherwise as bars per point.
+    scripts/plot_batch.py BATCH_DIR NAME... [-o OUT_DIR]
+
+Reads BATCH_DIR/NAME/index.csv for each NAME (a file of the batch with a sweep) and writes
+OUT_DIR/NAME.png (default OUT_DIR: BATCH_DIR/plots). `phrisim batch` and `phrisim merge` run it
+for report.md. When the sweep has a numeric key, every cost column (J_h_T, J_r_T) is drawn
+against it with one line per value of the other keys; otherwise as bars per point.
+Exit 2 (nothing written) when a folder or index.csv is missing; 3 when matplotlib is missing.
 """
-import csv
 import os
 import sys
 
-try:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-except ImportError:
-    sys.exit(3)
+sys.dont_write_bytecode = True  # importing plot_common leaves no __pycache__ in scripts/
+from plot_common import COLOURS, add_out, parser, pyplot, read_index, require_dir, require_file, save
 
 
 def number(text):
     try:
         return float(text)
-    except ValueError:
+    except (TypeError, ValueError):
         return None
 
 
-def plot_file(root, name):
-    with open(os.path.join(root, name, "index.csv"), newline="") as f:
-        rows = list(csv.DictReader(f))
-    if not rows:
-        return
+def cost_title(column):
+    """J_h_3.5 -> 'J_h over [0, 3.5] s'."""
+    player, _, window = column.rpartition("_")
+    return f"{player} over [0, {window}] s"
+
+
+def plot_file(rows, name, out):
+    plt = pyplot()
     header = list(rows[0].keys())
     keys = header[1:header.index("status")]
     costs = [c for c in header if c.startswith("J_h_") or c.startswith("J_r_")]
     numeric = [k for k in keys if all(number(r[k]) is not None for r in rows)]
-    fig, axes = plt.subplots(1, max(1, len(costs)), figsize=(4.5 * max(1, len(costs)), 3.6),
+    fig, axes = plt.subplots(1, max(1, len(costs)), figsize=(4.5 * max(1, len(costs)), 3.8),
                              squeeze=False)
     for ax, cost in zip(axes[0], costs):
         if numeric:
@@ -43,38 +44,50 @@ def plot_file(root, name):
             groups = {}
             for r in rows:
                 groups.setdefault(tuple(r[k] for k in others), []).append(r)
-            for label, members in groups.items():
+            for i, (label, members) in enumerate(groups.items()):
                 pts = sorted((number(r[x_key]), number(r[cost])) for r in members
                              if number(r[cost]) is not None)
                 if pts:
                     ax.plot([p[0] for p in pts], [p[1] for p in pts], marker=".",
-                            label=",".join(label) or None)
+                            color=COLOURS[i % len(COLOURS)],
+                            label=", ".join(f"{k}={v}" for k, v in zip(others, label)) or None)
             ax.set_xlabel(x_key)
-            if any(others):
+            if others:
                 ax.legend(fontsize=7)
         else:
             vals = [number(r[cost]) or 0.0 for r in rows]
-            ax.bar(range(len(rows)), vals)
+            ax.bar(range(len(rows)), vals, color="tab:blue")
             ax.set_xticks(range(len(rows)))
             ax.set_xticklabels([r["folder"] for r in rows], rotation=60, ha="right", fontsize=6)
-        ax.set_title(cost.replace("_", " ", 1).replace("_", " [0, ", 1) + "]", fontsize=9)
+            ax.set_xlabel("sweep point")
+        ax.set_ylabel(cost.rpartition("_")[0] + " (cost)")
+        ax.set_title(cost_title(cost), fontsize=9)
         ax.grid(alpha=0.3)
-    fig.suptitle(name)
-    fig.tight_layout()
-    out_dir = os.path.join(root, "plots")
-    os.makedirs(out_dir, exist_ok=True)
-    part = os.path.join(out_dir, name + ".part.png")
-    fig.savefig(part, dpi=110, metadata={"Software": None})
-    plt.close(fig)
-    os.replace(part, os.path.join(out_dir, name + ".png"))
+    fig.suptitle(f"{name}: costs per sweep point", fontsize=10)
+    save(fig, out, name, exts=("png",), dpi=110)
 
 
 def main():
-    if len(sys.argv) < 3:
-        print(__doc__, file=sys.stderr)
-        return 2
-    for name in sys.argv[2:]:
-        plot_file(sys.argv[1], name)
+    ap = parser(__doc__)
+    ap.add_argument("batch_dir", metavar="BATCH_DIR", help="the batch's output folder")
+    ap.add_argument("names", metavar="NAME", nargs="+", help="files of the batch with a sweep")
+    add_out(ap, "BATCH_DIR/plots")
+    args = ap.parse_args()
+    require_dir(args.batch_dir, "the output folder of `phrisim batch`")
+    tables = []
+    for name in args.names:
+        index = os.path.join(args.batch_dir, name, "index.csv")
+        require_file(index, f"the index of the swept file {name}")
+        tables.append((name, read_index(os.path.join(args.batch_dir, name))))
+    try:
+        pyplot()
+    except ImportError:
+        print("plot_batch.py: error: matplotlib is not available", file=sys.stderr)
+        return 3
+    out = args.out or os.path.join(args.batch_dir, "plots")
+    for name, rows in tables:
+        if rows:
+            plot_file(rows, name, out)
     return 0
 
 

@@ -5,20 +5,19 @@ mind_change_*: a human that agrees with the robot (0.3 m) and changes its mind a
 (0.6 m), one run per controller (task.ref_h_schedule). handover_schedule: a scheduled alpha
 ramp, CGT vs the switching controller.
 
-Usage: scripts/plot_beyond.py [--phrisim build/phrisim] [--out results/beyond]
-Writes OUT/<name>/..., OUT/figures/*.png|pdf and prints the table of the report.
+    scripts/plot_beyond.py [--phrisim build/phrisim] [--results DIR] [-o OUT_DIR]
+
+Runs the scenarios into DIR (default results/beyond: DIR/<name>/...), writes mind_change and
+handover_schedule (PNG and PDF) into OUT_DIR (default DIR/plots) and prints the table of the
+report. Exit 2 (nothing written) when the phrisim binary is missing.
 """
-import argparse
-import csv
 import json
 import os
 import subprocess
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+sys.dont_write_bytecode = True  # importing plot_common leaves no __pycache__ in scripts/
+from plot_common import add_out, fail, parser, pyplot, read_columns, save
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCEN = os.path.join(ROOT, "scenarios", "beyond")
@@ -39,18 +38,13 @@ def run(phrisim, scenario, out, sets=()):
         return json.load(f)
 
 
-def read_csv(path):
-    with open(path) as f:
-        rows = list(csv.reader(f))
-    head = rows[0]
-    cols = {h: [float(r[i]) for r in rows[1:]] for i, h in enumerate(head)}
-    return cols
+read_csv = read_columns
 
 
-def mind_change(phrisim, out):
+def mind_change(phrisim, results, out):
     results = {}
     for key, label in CONTROLLERS:
-        d = os.path.join(out, "mind_change_" + key)
+        d = os.path.join(results, "mind_change_" + key)
         summ = run(phrisim, os.path.join(SCEN, "mind_change_%s.yaml" % key), d)
         traj = read_csv(os.path.join(d, "trajectory.csv"))
         if "alpha" not in traj:
@@ -64,6 +58,7 @@ def mind_change(phrisim, out):
                             final_uh=traj["uh_1"][-1],
                             alpha_final=summ.get("alpha_final", traj["alpha"][-1]),
                             switches=summ.get("switches", []))
+    plt = pyplot()
     fig, ax = plt.subplots(4, 1, figsize=(8, 10), sharex=True)
     for key, r in results.items():
         t = r["traj"]["t"]
@@ -84,8 +79,7 @@ def mind_change(phrisim, out):
         a_.axvline(T_SWITCH, color="k", lw=0.5)
         a_.grid(alpha=0.3)
     fig.suptitle("The human changes its mind at t = 3 s (0.3 m -> 0.6 m)")
-    fig.tight_layout()
-    save(fig, out, "mind_change")
+    save(fig, out, "mind_change", dpi=120)
     print("| controller | final x (m) | short of 0.6 m | J_h (0-8 s) | J_r (0-8 s) | "
           "peak u_h after 3 s (N) | u_h at 8 s (N) | peak u_r (N) | alpha at 8 s | switches |")
     print("|---|---|---|---|---|---|---|---|---|---|")
@@ -97,10 +91,11 @@ def mind_change(phrisim, out):
             abs(r["final_uh"]), r["peak_ur"], r["alpha_final"], sw))
 
 
-def handover(phrisim, out):
-    d = os.path.join(out, "handover_schedule")
+def handover(phrisim, results, out):
+    d = os.path.join(results, "handover_schedule")
     subprocess.run([phrisim, "run", os.path.join(SCEN, "handover_schedule.yaml"), "-o", d],
                    check=True, capture_output=True)
+    plt = pyplot()
     fig, ax = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
     for folder in sorted(os.listdir(d)):
         p = os.path.join(d, folder, "trajectory.csv")
@@ -121,26 +116,24 @@ def handover(phrisim, out):
     ax[2].set_ylabel("alpha")
     ax[3].set_ylabel("active (0 cgt, 2 ncgt)")
     ax[3].set_xlabel("t (s)")
-    fig.tight_layout()
-    save(fig, out, "handover_schedule")
-
-
-def save(fig, out, name):
-    d = os.path.join(out, "figures")
-    os.makedirs(d, exist_ok=True)
-    for ext in ("png", "pdf"):
-        fig.savefig(os.path.join(d, "%s.%s" % (name, ext)), dpi=120)
-    plt.close(fig)
+    fig.suptitle("A scheduled alpha ramp: CGT against the switching controller")
+    save(fig, out, "handover_schedule", dpi=120)
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--phrisim", default=os.path.join(ROOT, "build", "phrisim"))
-    ap.add_argument("--out", default=os.path.join(ROOT, "results", "beyond"))
+    ap = parser(__doc__)
+    ap.add_argument("--phrisim", default=os.path.join(ROOT, "build", "phrisim"),
+                    help="the phrisim binary (default build/phrisim of this tree)")
+    ap.add_argument("--results", default=os.path.join("results", "beyond"), metavar="DIR",
+                    help="where the runs go (default results/beyond)")
+    add_out(ap, "DIR/plots")
     args = ap.parse_args()
-    mind_change(args.phrisim, args.out)
-    handover(args.phrisim, args.out)
-    print("figures in", os.path.join(args.out, "figures"))
+    if not os.access(args.phrisim, os.X_OK):
+        fail(f"{args.phrisim}: no phrisim binary (build it, or give --phrisim PATH)")
+    out = args.out or os.path.join(args.results, "plots")
+    mind_change(args.phrisim, args.results, out)
+    handover(args.phrisim, args.results, out)
+    print("figures in", out)
 
 
 if __name__ == "__main__":

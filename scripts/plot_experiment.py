@@ -1,46 +1,50 @@
 #!/usr/bin/python3
-"""The paper's experiment figures from a phrisim batch of the UR5 experiment.
+"""The paper's experiment figures (Figs. 5-7) from a phrisim run of the UR5 experiment.
 
     scripts/plot_experiment.py RESULTS_DIR [-o OUT_DIR] [--window 3.5]
 
-RESULTS_DIR is the output of `phrisim run scenarios/ur5/experiment_ioc.yaml` (index.csv and one
-folder per point with trajectory.csv and summary.json). Writes, as PNG and PDF:
-  fig5_alpha0.5   state, measured and nominal human effort, robot effort per controller (alpha 0.5)
+RESULTS_DIR is the output of `phrisim run scenarios/ur5/experiment_ioc.yaml -o RESULTS_DIR`
+(index.csv and one folder per point with trajectory.csv, summary.json and
+scenario.resolved.yaml). Writes into OUT_DIR (default RESULTS_DIR/plots), as PNG and PDF:
+  fig5_alpha0.5   per controller at alpha 0.5: the position with ref_h, ref_r and the shared
+                  reference, the measured and nominal human effort, the robot effort
   fig6_human_cost human cost J_h over the window per controller and alpha
-and eu_table.md / eu_table.csv: E_u (eq. 18) over the window, controller x alpha, computed from
-trajectory.csv (efforts are held over each step, so the sum times dt is the exact integral)
-next to the run's whole-duration summary value.
+and eu_table.md / eu_table.csv (Fig. 7): E_u (eq. 18) over the window, controller x alpha,
+computed from trajectory.csv (efforts are held over each step, so the sum times dt is the exact
+integral) next to the run's whole-duration summary value.
+Exit 2 (nothing written) when RESULTS_DIR or its index.csv is missing.
 """
-import argparse
 import csv
 import json
 import math
 import os
+import re
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+sys.dont_write_bytecode = True  # importing plot_common leaves no __pycache__ in scripts/
+from plot_common import add_out, fail, parser, pyplot, read_columns, require_dir, save
 
 CONTROLLERS = ["cgt", "lqr", "ncgt"]
 
 
-def read_trajectory(path):
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    head = rows[0]
-    cols = {name: [] for name in head}
-    for r in rows[1:]:
-        for name, v in zip(head, r):
-            cols[name].append(float(v))
-    return cols
+read_trajectory = read_columns
+
+
+def read_references(folder):
+    """task.ref_h and task.ref_r of the point (first component) from scenario.resolved.yaml."""
+    refs = {}
+    with open(os.path.join(folder, "scenario.resolved.yaml")) as f:
+        for line in f:
+            m = re.match(r"\s+(ref_h|ref_r): \[([^,\]]+)", line)
+            if m:
+                refs[m.group(1)] = float(m.group(2))
+    return refs
 
 
 def read_points(results):
     index = os.path.join(results, "index.csv")
     if not os.path.exists(index):
-        sys.exit(f"{index}: not found (expected the output of a swept phrisim run)")
+        fail(f"{index}: not found (expected the output of a swept phrisim run)")
     points = []
     with open(index, newline="") as f:
         for row in csv.DictReader(f):
@@ -75,14 +79,19 @@ def e_u(traj, window):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("results")
-    ap.add_argument("-o", "--out", default=None)
-    ap.add_argument("--window", type=float, default=3.5)
+    ap = parser(__doc__)
+    ap.add_argument("results", metavar="RESULTS_DIR")
+    add_out(ap, "RESULTS_DIR/plots")
+    ap.add_argument("--window", type=float, default=3.5, metavar="T",
+                    help="the cost window of Fig. 6 and the E_u table (default 3.5 s)")
     args = ap.parse_args()
+    require_dir(args.results, "the output of `phrisim run scenarios/ur5/experiment_ioc.yaml`")
+    points = read_points(args.results)
+    if not points:
+        fail(f"{args.results}: no successful point in index.csv")
     out = args.out or os.path.join(args.results, "plots")
     os.makedirs(out, exist_ok=True)
-    points = read_points(args.results)
+    plt = pyplot()
     alphas = sorted({p["alpha"] for p in points})
     key = fmt = lambda x: f"{x:g}"  # noqa: E731
     W = fmt(args.window)
@@ -94,10 +103,14 @@ def main():
         if p is None:
             continue
         tr = read_trajectory(os.path.join(p["folder"], "trajectory.csv"))
+        refs = read_references(p["folder"])
         ax[0, c].plot(tr["t"], tr["x_1"], "k", lw=1.2, label="x")
+        ax[0, c].axhline(refs["ref_h"], color="tab:blue", ls="--", lw=0.9, label="ref_h (human)")
+        ax[0, c].axhline(refs["ref_r"], color="tab:red", ls="--", lw=0.9, label="ref_r (robot)")
         zr = p["summary"]["controller"].get("z_ref")
         if zr:
-            ax[0, c].axhline(zr[0], color="g", ls="--", lw=0.8, label="shared z_ref")
+            ax[0, c].axhline(zr[0], color="tab:green", ls="-.", lw=1.0,
+                             label="shared reference z_ref (CGT)")
         ax[0, c].set_title(f"{ctrl.upper()}, alpha = 0.5")
         ax[1, c].plot(tr["t"], tr["uh_1"], color="tab:blue", lw=0.6, label="u_h measured")
         ax[1, c].plot(tr["t"], tr["uh_nominal_1"], color="tab:orange", lw=1.2,
@@ -105,18 +118,18 @@ def main():
         ax[2, c].plot(tr["t"], tr["ur_1"], color="tab:red", lw=1.0, label="u_r")
         for r in range(3):
             ax[r, c].grid(alpha=0.3)
-            ax[r, c].axvline(args.window, color="0.6", lw=0.6, ls=":")
+            ax[r, c].axvline(args.window, color="0.4", lw=0.8, ls=":")
+        ax[0, c].annotate(f"cost window ends, t = {args.window:g} s", (args.window, 0.02),
+                          xycoords=("data", "axes fraction"), xytext=(3, 0),
+                          textcoords="offset points", fontsize=7, color="0.3")
         ax[2, c].set_xlabel("t [s]")
     ax[0, 0].set_ylabel("position x [m]")
     ax[1, 0].set_ylabel("human effort [N]")
     ax[2, 0].set_ylabel("robot effort [N]")
     for r in range(3):
         ax[r, 0].legend(fontsize=7, loc="best")
-    ax[0, 0].legend(fontsize=7)
-    fig.tight_layout()
-    for ext in ("png", "pdf"):
-        fig.savefig(os.path.join(out, f"fig5_alpha0.5.{ext}"), dpi=150)
-    plt.close(fig)
+    fig.suptitle("Fig. 5: the UR5 experiment at alpha = 0.5 (IOC-fitted synthetic human)")
+    save(fig, out, "fig5_alpha0.5", dpi=150)
 
     # Fig. 6: human cost over the window
     fig, axh = plt.subplots(figsize=(6, 4))
@@ -131,10 +144,8 @@ def main():
     axh.set_ylabel(f"human cost J_h over [0, {W}] s")
     axh.legend()
     axh.grid(axis="y", alpha=0.3)
-    fig.tight_layout()
-    for ext in ("png", "pdf"):
-        fig.savefig(os.path.join(out, f"fig6_human_cost.{ext}"), dpi=150)
-    plt.close(fig)
+    axh.set_title(f"Fig. 6: human cost over [0, {W}] s")
+    save(fig, out, "fig6_human_cost", dpi=150)
 
     # E_u table
     rows = []

@@ -1,122 +1,125 @@
 #!/usr/bin/python3
-"""The paper's Figs. 1-4 from phrisim results.
+"""The paper's Figs. 1-4 (Section III-A) from a phrisim batch of scenarios/paper/.
 
-Usage: scripts/plot_paper.py RESULTS_DIR [OUT_DIR]
+    scripts/plot_paper.py RESULTS_DIR [-o OUT_DIR] [--window T]
 
-RESULTS_DIR holds the outputs of `phrisim batch scenarios/paper/*.yaml -o RESULTS_DIR`, i.e.
-RESULTS_DIR/sim1, sim2, sim3, fig4, each with index.csv and one folder per sweep point.
-Writes fig1..fig4 as PNG and PDF into OUT_DIR (default RESULTS_DIR/plots).
+RESULTS_DIR is the output of `phrisim batch scenarios/paper/*.yaml -o RESULTS_DIR`: the folders
+sim1, sim2, sim3 and fig4, each with index.csv and one folder per sweep point (a missing one is
+skipped with a note; none at all is an error). Writes into OUT_DIR (default RESULTS_DIR/plots),
+as PNG and PDF:
+  fig1  Sim 1: position, human and robot effort, alpha in {0.2, 0.5, 0.9} x 3 controllers
+  fig2  Sim 2: the same with Q_rr = diag(0.1, 1e-4), CGT
+  fig3  Sim 3: the same for R_r in {5e-5, 1e-4, 1e-3} at alpha 0.5
+  fig4  J_h and J_r over [0, T] against alpha, 3 controllers (T = --window, default 10 s)
+Exit 2 (nothing written) when RESULTS_DIR is missing or holds none of these folders.
 """
-import csv
 import os
 import sys
 
-import matplotlib
+sys.dont_write_bytecode = True  # importing plot_common leaves no __pycache__ in scripts/
+from plot_common import (COLOURS, LINESTYLE, add_out, fail, parser, pyplot, read_columns,
+                         read_index, require_dir, save)
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-STYLE = {"cgt": "-", "lqr": "--", "ncgt": ":"}
-
-
-def read_index(folder):
-    with open(os.path.join(folder, "index.csv"), newline="") as f:
-        return list(csv.DictReader(f))
+FIGURES = [("sim1", "fig1"), ("sim2", "fig2"), ("sim3", "fig3"), ("fig4", "fig4")]
 
 
-def read_traj(folder):
-    cols = {}
-    with open(os.path.join(folder, "trajectory.csv"), newline="") as f:
-        reader = csv.reader(f)
-        header = next(reader)
-        for h in header:
-            cols[h] = []
-        for row in reader:
-            for h, v in zip(header, row):
-                cols[h].append(float(v))
-    return cols
-
-
-def save(fig, out, name):
-    fig.tight_layout()
-    for ext in ("png", "pdf"):
-        fig.savefig(os.path.join(out, f"{name}.{ext}"), dpi=130)
-    plt.close(fig)
-    print(f"wrote {os.path.join(out, name)}.png/.pdf")
-
-
-def response_figure(res, out, name, key, title, types=("cgt", "lqr", "ncgt")):
-    """Position, human effort and robot effort against time, one colour per value of `key`."""
-    folder = os.path.join(res, name)
-    if not os.path.isdir(folder):
-        print(f"skip {name}: no results in {folder}")
-        return
+def response_figure(folder, out, name, key, title, types=("cgt", "lqr", "ncgt")):
+    """Position, human effort and robot effort against time, one colour per value of `key`,
+    one line style per controller."""
+    plt = pyplot()
     rows = [r for r in read_index(folder) if r["status"] == "ok"]
     values = []
     for r in rows:
         if r[key] not in values:
             values.append(r[key])
-    colours = plt.cm.viridis([i / max(1, len(values) - 1) for i in range(len(values))])
+    short = {"controller.alpha": "alpha", "weights.Rr": "R_r"}.get(key, key)
     fig, axes = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
     for r in rows:
         ctype = r.get("controller.type", "cgt")
         if ctype not in types:
             continue
-        t = read_traj(os.path.join(folder, r["folder"]))
-        c = colours[values.index(r[key])]
-        label = f"{ctype} {key.split('.')[-1]}={r[key]}"
-        axes[0].plot(t["t"], t["x_1"], STYLE[ctype], color=c, label=label)
-        axes[1].plot(t["t"], t["uh_1"], STYLE[ctype], color=c)
-        axes[2].plot(t["t"], t["ur_1"], STYLE[ctype], color=c)
+        t = read_columns(os.path.join(folder, r["folder"], "trajectory.csv"))
+        c = COLOURS[values.index(r[key]) % len(COLOURS)]
+        label = f"{ctype.upper()}, {short} = {r[key]}"
+        axes[0].plot(t["t"], t["x_1"], LINESTYLE[ctype], color=c, label=label)
+        axes[1].plot(t["t"], t["uh_1"], LINESTYLE[ctype], color=c)
+        axes[2].plot(t["t"], t["ur_1"], LINESTYLE[ctype], color=c)
+    axes[0].axhline(1.0, color="0.4", lw=0.7, ls="-.", label="ref_h = 1 m")
+    axes[0].axhline(0.5, color="0.6", lw=0.7, ls="-.", label="ref_r = 0.5 m")
     axes[0].set_ylabel("position x [m]")
     axes[1].set_ylabel("human effort u_h [N]")
     axes[2].set_ylabel("robot effort u_r [N]")
     axes[2].set_xlabel("t [s]")
     axes[0].legend(fontsize=7, ncol=2)
-    axes[0].set_title(title)
+    axes[0].set_title(title + ("\nsolid CGT, dashed LQR, dotted NCGT" if len(types) > 1 else ""),
+                      fontsize=10)
     for a in axes:
         a.grid(alpha=0.3)
-    save(fig, out, f"{name}_fig")
+    save(fig, out, name)
 
 
-def cost_figure(res, out, window="10"):
-    folder = os.path.join(res, "fig4")
-    if not os.path.isdir(folder):
-        print(f"skip fig4: no results in {folder}")
-        return
+def cost_figure(folder, out, window):
+    from matplotlib.ticker import LogLocator, LogFormatterSciNotation
+    plt = pyplot()
     rows = [r for r in read_index(folder) if r["status"] == "ok"]
-    fig, ax = plt.subplots(figsize=(7, 4.5))
+    if rows and f"J_h_{window}" not in rows[0]:
+        fail(f"{folder}/index.csv has no J_h_{window} column (cost window {window} s not computed)")
+    fig, ax = plt.subplots(figsize=(7, 4.8))
     for ctype in ("cgt", "lqr", "ncgt"):
         pts = sorted((float(r["controller.alpha"]), float(r[f"J_h_{window}"]),
                       float(r[f"J_r_{window}"])) for r in rows if r["controller.type"] == ctype)
         if not pts:
             continue
         a = [p[0] for p in pts]
-        ax.plot(a, [p[1] for p in pts], STYLE[ctype], color="tab:blue", label=f"J_h {ctype}")
-        ax.plot(a, [p[2] for p in pts], STYLE[ctype], color="tab:red", label=f"J_r {ctype}")
-    ax.set_xlabel("alpha")
-    ax.set_ylabel(f"cost on [0, {window}] s")
+        ax.plot(a, [p[1] for p in pts], LINESTYLE[ctype], color="tab:blue",
+                label=f"J_h, {ctype.upper()}")
+        ax.plot(a, [p[2] for p in pts], LINESTYLE[ctype], color="tab:red",
+                label=f"J_r, {ctype.upper()}")
+    ax.set_xlabel("Pareto weight alpha (CGT; LQR and NCGT weights from alpha as in the paper)")
+    ax.set_ylabel(f"cost over [0, {window}] s: J_h (blue), J_r (red)")
     ax.set_yscale("log")
+    ax.yaxis.set_major_locator(LogLocator(base=10))
+    ax.yaxis.set_minor_locator(LogLocator(base=10, subs=(2, 5)))
+    ax.yaxis.set_major_formatter(LogFormatterSciNotation(base=10))
+    ax.yaxis.set_minor_formatter(LogFormatterSciNotation(base=10, labelOnlyBase=False,
+                                                         minor_thresholds=(3, 1)))
+    ax.tick_params(axis="y", which="minor", labelsize=7)
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=8, ncol=3)
-    ax.set_title("Fig. 4: human (blue) and robot (red) costs")
+    ax.set_title("Fig. 4: human cost J_h and robot cost J_r against alpha")
     save(fig, out, "fig4")
 
 
 def main():
-    if len(sys.argv) < 2:
-        print(__doc__)
-        return 2
-    res = sys.argv[1]
-    out = sys.argv[2] if len(sys.argv) > 2 else os.path.join(res, "plots")
-    os.makedirs(out, exist_ok=True)
-    response_figure(res, out, "sim1", "controller.alpha", "Fig. 1: varying alpha")
-    response_figure(res, out, "sim2", "controller.alpha",
-                    "Fig. 2: Q_rr = diag(0.1, 1e-4), CGT", types=("cgt",))
-    response_figure(res, out, "sim3", "weights.Rr", "Fig. 3: varying R_r (alpha 0.5)")
-    cost_figure(res, out)
+    ap = parser(__doc__)
+    ap.add_argument("results", metavar="RESULTS_DIR", help="the batch output folder")
+    add_out(ap, "RESULTS_DIR/plots")
+    ap.add_argument("--window", default="10", metavar="T",
+                    help="Fig. 4's cost window, as written in metrics.windows (default 10)")
+    args = ap.parse_args()
+    require_dir(args.results, "the output of `phrisim batch scenarios/paper/*.yaml -o DIR`")
+    present = [(d, f) for d, f in FIGURES if os.path.isfile(os.path.join(args.results, d,
+                                                                        "index.csv"))]
+    if not present:
+        fail(f"{args.results}: none of sim1, sim2, sim3, fig4 with an index.csv "
+             "(expected the output of `phrisim batch scenarios/paper/*.yaml -o DIR`)")
+    out = args.out or os.path.join(args.results, "plots")
+    for d, _ in FIGURES:
+        if (d, _) not in present:
+            print(f"skip {d}: no {os.path.join(args.results, d, 'index.csv')}")
+    for d, name in present:
+        folder = os.path.join(args.results, d)
+        if d == "sim1":
+            response_figure(folder, out, name, "controller.alpha", "Fig. 1 (Sim 1): varying alpha")
+        elif d == "sim2":
+            response_figure(folder, out, name, "controller.alpha",
+                            "Fig. 2 (Sim 2): Q_rr = diag(0.1, 1e-4), CGT", types=("cgt",))
+        elif d == "sim3":
+            response_figure(folder, out, name, "weights.Rr", "Fig. 3 (Sim 3): varying R_r, alpha 0.5")
+        else:
+            cost_figure(folder, out, args.window)
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    raise SystemExit(main())

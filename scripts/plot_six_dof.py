@@ -1,66 +1,71 @@
 #!/usr/bin/python3
-"""The 6-DOF UR5 runs (scenarios/ur5/six_dof.yaml) against the exact 6-DOF linear model.
+"""The 6-DOF UR5 runs against the exact 6-DOF linear model, and their difference.
 
     scripts/plot_six_dof.py MUJOCO_DIR LINEAR_DIR [-o OUT_DIR]
 
-MUJOCO_DIR is `phrisim run scenarios/ur5/six_dof.yaml -o MUJOCO_DIR`, LINEAR_DIR the same with
-`--set sim.engine=linear`. Writes six_dof.png/.pdf to OUT_DIR (default MUJOCO_DIR/figures): per
-controller, the handle's position (x, y, z) and rotation vector (rx, ry, rz) over time, MuJoCo
-solid and the linear model dashed, and prints the largest differences.
+MUJOCO_DIR is `phrisim run scenarios/ur5/six_dof_coupled.yaml -o MUJOCO_DIR`, LINEAR_DIR the
+same with `--set sim.engine=linear`; each holds controller.type=cgt|lqr|ncgt. Writes
+six_dof.png/.pdf into OUT_DIR (default MUJOCO_DIR/plots): per controller (columns) the handle's
+position x, y, z and rotation vector rx, ry, rz against time (MuJoCo), and below them the
+difference MuJoCo minus linear model (mm, mrad); prints the largest differences.
+Exit 2 (nothing written) when a folder or trajectory is missing.
 """
-import argparse
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-from plot_experiment import read_trajectory  # noqa: E402  (same folder)
+sys.dont_write_bytecode = True  # importing plot_common leaves no __pycache__ in scripts/
+from plot_common import COLOURS, add_out, parser, pyplot, read_columns, require_dir, require_file, save
 
 CONTROLLERS = ["cgt", "lqr", "ncgt"]
 NAMES = ["x", "y", "z", "rx", "ry", "rz"]
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("mujoco_dir")
-    ap.add_argument("linear_dir")
-    ap.add_argument("-o", "--out", default=None)
+    ap = parser(__doc__)
+    ap.add_argument("mujoco_dir", metavar="MUJOCO_DIR")
+    ap.add_argument("linear_dir", metavar="LINEAR_DIR")
+    add_out(ap, "MUJOCO_DIR/plots")
     args = ap.parse_args()
-    out = args.out or os.path.join(args.mujoco_dir, "figures")
-    os.makedirs(out, exist_ok=True)
+    runs = []
+    for d, what in ((args.mujoco_dir, "the MuJoCo run"), (args.linear_dir, "the linear run")):
+        require_dir(d, f"{what} of scenarios/ur5/six_dof_coupled.yaml")
+    for ctrl in CONTROLLERS:
+        pair = []
+        for d in (args.mujoco_dir, args.linear_dir):
+            p = os.path.join(d, "controller.type=" + ctrl, "trajectory.csv")
+            require_file(p, "a point of the controller.type sweep")
+            pair.append(read_columns(p))
+        runs.append(pair)
 
-    fig, axes = plt.subplots(2, 3, figsize=(13, 6.5), sharex=True)
-    colours = ["tab:red", "tab:green", "tab:blue", "tab:orange", "tab:purple", "tab:brown"]
-    for c, ctrl in enumerate(CONTROLLERS):
-        folder = "controller.type=" + ctrl
-        try:
-            mj = read_trajectory(os.path.join(args.mujoco_dir, folder, "trajectory.csv"))
-            lin = read_trajectory(os.path.join(args.linear_dir, folder, "trajectory.csv"))
-        except OSError as e:
-            sys.exit("plot_six_dof: " + str(e))
+    plt = pyplot()
+    fig, axes = plt.subplots(4, 3, figsize=(13, 10), sharex=True)
+    for c, (ctrl, (mj, lin)) in enumerate(zip(CONTROLLERS, runs)):
         t = mj["t"]
+        if len(lin["t"]) != len(t):
+            raise SystemExit(f"plot_six_dof.py: error: {ctrl}: the runs have different lengths")
+        worst = [0.0, 0.0]
         for i, name in enumerate(NAMES):
             key = "x_%d" % (i + 1)
-            ax = axes[0 if i < 3 else 1][c]
-            ax.plot(t, mj[key], color=colours[i], label=name)
-            ax.plot(lin["t"], lin[key], color=colours[i], linestyle="--", linewidth=0.8)
-        err_p = max(abs(a - b) for i in range(3) for a, b in zip(mj["x_%d" % (i + 1)], lin["x_%d" % (i + 1)]))
-        err_r = max(abs(a - b) for i in range(3, 6) for a, b in zip(mj["x_%d" % (i + 1)], lin["x_%d" % (i + 1)]))
-        print("%-5s largest difference MuJoCo - linear: %.3f mm, %.3f mrad" % (ctrl, 1e3 * err_p, 1e3 * err_r))
-        axes[0][c].set_title("%s (max |diff| %.2f mm, %.2f mrad)" % (ctrl.upper(), 1e3 * err_p, 1e3 * err_r))
-        axes[1][c].set_xlabel("t (s)")
-    axes[0][0].set_ylabel("position (m)")
-    axes[1][0].set_ylabel("rotation vector (rad)")
+            row = 0 if i < 3 else 1
+            axes[row][c].plot(t, mj[key], color=COLOURS[i % 3], label=name)
+            diff = [1e3 * (a - b) for a, b in zip(mj[key], lin[key])]
+            axes[row + 2][c].plot(t, diff, color=COLOURS[i % 3], label=name)
+            worst[row] = max(worst[row], max(abs(v) for v in diff))
+        print("%-5s largest difference MuJoCo - linear: %.3f mm, %.3f mrad" % (ctrl, *worst))
+        axes[0][c].set_title("%s (max |MuJoCo - linear| %.2f mm, %.2f mrad)"
+                             % (ctrl.upper(), *worst), fontsize=10)
+        axes[3][c].set_xlabel("t [s]")
+    axes[0][0].set_ylabel("position [m]")
+    axes[1][0].set_ylabel("rotation vector [rad]")
+    axes[2][0].set_ylabel("MuJoCo - linear:\nposition [mm]")
+    axes[3][0].set_ylabel("MuJoCo - linear:\nrotation [mrad]")
     for row in axes:
+        for a in row:
+            a.grid(alpha=0.3)
         row[0].legend(loc="best", fontsize=8)
-    fig.suptitle("UR5 in MuJoCo, 6-DOF admittance (solid) vs the exact linear model (dashed)")
-    fig.tight_layout()
-    for ext in ("png", "pdf"):
-        fig.savefig(os.path.join(out, "six_dof." + ext), dpi=110)
-    print("plot_six_dof: wrote " + os.path.join(out, "six_dof.png"))
+    fig.suptitle("UR5 in MuJoCo, 6-DOF admittance: handle pose (top) and its difference from "
+                 "the exact linear model (bottom)")
+    save(fig, args.out or os.path.join(args.mujoco_dir, "plots"), "six_dof", dpi=110)
 
 
 if __name__ == "__main__":
