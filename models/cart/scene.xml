@@ -1,8 +1,8 @@
 <!-- A cart on a rail: what videos of the linear engine show. The cart's slide joints x, y, z
      take the displacements dx_1..dx_3 of the linear plant (a 1-DOF run moves it along the rail,
-     the x axis). The body "handle" is the end effector the overlays attach to. The yellow
-     beacon on the post is the highest object of the scene (tests use it to check that frames
-     are upright). Cameras: side, top, front, ee (rides with the cart). -->
+     the x axis). The body "handle" is the end effector the overlays attach to. Cameras: side,
+     top, front, ee (rides with the cart). The tests film tests/data/render/cart_with_beacon.xml,
+     this scene with a yellow beacon that shows whether frames are upright. -->
 <mujoco model="cart">
   <compiler angle="radian"/>
   <option timestep="0.001" gravity="0 0 0"/>
@@ -17,7 +17,6 @@
     <material name="rail" rgba="0.55 0.57 0.60 1"/>
     <material name="cart" rgba="0.20 0.45 0.75 1"/>
     <material name="handle" rgba="0.85 0.85 0.85 1"/>
-    <material name="beacon" rgba="1 0.9 0 1" emission="1"/>
   </asset>
   <worldbody>
     <light name="sun" pos="0.5 -1 3" dir="0 0.3 -1" directional="true" castshadow="true"
@@ -26,9 +25,6 @@
     <geom name="rail" type="box" pos="0.5 0 0.03" size="1.2 0.03 0.03" material="rail"/>
     <geom name="stop_low" type="box" pos="-0.72 0 0.08" size="0.02 0.06 0.08" material="rail"/>
     <geom name="stop_high" type="box" pos="1.72 0 0.08" size="0.02 0.06 0.08" material="rail"/>
-    <geom name="post" type="cylinder" fromto="1.4 0.6 0 1.4 0.6 1.05" size="0.015"
-          material="rail"/>
-    <geom name="beacon" type="sphere" pos="1.4 0.6 1.1" size="0.06" material="beacon"/>
     <camera name="side" pos="0.5 -2.1 0.8" xyaxes="1 0 0 0 0.2 1"/>
     <camera name="top" pos="0.5 0 3.2" xyaxes="1 0 0 0 1 0"/>
     <camera name="front" pos="3.2 0 0.9" xyaxes="0 1 0 -0.3 0 1"/>

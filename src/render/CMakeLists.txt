@@ -6,6 +6,7 @@ add_library(phrisim_render
   gl_context_osmesa.cc
   gl_context_egl.cc
   scene_renderer.cc
+  strip_chart.cc
   mp4_encoder.cc
   progress_bar.cc
   video_recorder.cc)

@@ -9,18 +9,20 @@
 
 #include "common/error.h"
 #include "render/gl_context.h"
+#include "render/strip_chart.h"
 
 namespace phrisim {
 namespace {
 
-constexpr int kMaxSize = 8192;         // beyond any GL renderbuffer limit we rely on
-constexpr size_t kTraceLength = 90;    // frames of end-effector path kept in the trace
-constexpr size_t kTraceSegments = 30;  // line geoms drawn for it
-constexpr double kArrowLength = 0.4;   // m, drawn for the largest force seen so far
-constexpr int kFullTextHeight = 360;   // rows: below, a one-line text overlay
-constexpr double kArrowFloor = 1.0;    // N: forces below this never fill the arrow
+constexpr int kMaxSize = 8192;           // beyond any GL renderbuffer limit we rely on
+constexpr size_t kTraceLength = 90;      // frames of end-effector path kept in the trace
+constexpr size_t kTraceSegments = 30;    // line geoms drawn for it
+constexpr double kArrowLength = 0.4;     // m: the default scale draws the t = 0 peak this long
+constexpr int kFullTextHeight = 360;     // rows: below, a one-line text overlay
+constexpr double kArrowFloor = 1.0;      // N: the default scale's peak is at least this
+constexpr double kArrowsForward = 0.12;  // m towards the camera: arrows in front of the arm
 
-// Colours: human red, robot blue, shared reference green (nothing yellow: the tests' beacon).
+// Colours: human red, robot blue, shared reference green.
 constexpr float kHumanRgba[4] = {0.92f, 0.22f, 0.18f, 1.0f};
 constexpr float kRobotRgba[4] = {0.20f, 0.45f, 1.00f, 1.0f};
 constexpr float kSharedRgba[4] = {0.20f, 0.85f, 0.35f, 1.0f};
@@ -135,7 +137,8 @@ struct SceneRenderer::Impl {
   bool have_start = false;
   std::array<double, 3> ee_start{};
   std::deque<std::array<double, 3>> trace;
-  double force_scale = kArrowFloor;  // largest force drawn so far (N)
+  double newton_per_metre = 0;  // the arrows' scale, fixed at the first frame
+  std::unique_ptr<StripChart> chart;
 
   explicit Impl(const RenderSetup& s) : setup(s) {
     check_setup(setup);
@@ -296,12 +299,35 @@ struct SceneRenderer::Impl {
     g->category = mjCAT_DECOR;
   }
 
+  // The arrows' scale and the strip chart's range, fixed at the first frame for the whole video.
+  void fix_scales(const Sample& s) {
+    const double peak = std::max({kArrowFloor, norm(s.u_h_nominal), norm(s.u_h), norm(s.u_r)});
+    newton_per_metre = setup.force_scale > 0 ? setup.force_scale : peak / kArrowLength;
+    chart = std::make_unique<StripChart>(setup.width, setup.height, setup.duration, 1.2 * peak);
+  }
+
+  // A point kArrowsForward from the handle towards the camera, so the arm never hides the
+  // arrows (decor geoms are depth-tested like the rest of the scene).
+  std::array<double, 3> in_front_of(const std::array<double, 3>& p) const {
+    const mjvGLCamera* c = vscn->scn.camera;
+    double d[3], len = 0;
+    for (int k = 0; k < 3; ++k) {
+      d[k] = 0.5 * (c[0].pos[k] + c[1].pos[k]) - p[k];
+      len += d[k] * d[k];
+    }
+    len = std::sqrt(len);
+    std::array<double, 3> q = p;
+    if (len > 2 * kArrowsForward)
+      for (int k = 0; k < 3; ++k) q[k] += kArrowsForward * d[k] / len;
+    return q;
+  }
+
   void add_arrow(const std::array<double, 3>& from, const Vec& f, double z_offset,
                  const float rgba[4]) {
-    std::array<double, 3> a = from;
+    std::array<double, 3> a = in_front_of(from);
     a[2] += z_offset;
-    Vec len = f * (kArrowLength / force_scale);
-    if (norm(len) < 0.01) return;  // under 1 cm: nothing to draw
+    const Vec len = f / newton_per_metre;
+    if (force_norm(len) < 0.01) return;  // under 1 cm: nothing to draw
     add_connector(mjGEOM_ARROW, 0.03, a, task_point(a, len), rgba);
   }
 
@@ -327,7 +353,6 @@ struct SceneRenderer::Impl {
     const Vec& shared = from_sample ? s.shared_ref : setup.shared_ref;
     if (shared.size()) add_sphere(task_point(ee_start, shared), 0.035, kSharedRgba);
     // Arrows: the measured human force above the handle, the robot's effort below it.
-    force_scale = std::max({force_scale, norm(s.f_meas), norm(s.u_r)});
     add_arrow(ee, s.f_meas, 0.05, kHumanRgba);
     add_arrow(ee, s.u_r, -0.05, kRobotRgba);
   }
@@ -349,11 +374,21 @@ struct SceneRenderer::Impl {
     std::snprintf(values, sizeof values, "%.2f s\n%s%s\n%.3f\n%.1f N\n%.1f N", s.t,
                   setup.switching ? "switching: " : "", ctrl, s.alpha, fh, ur);
     mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, labels, values, &rcon->con);
-    const char* legend =
-        setup.shared_ref.size() || setup.switching
-            ? "red: human (force, ref)\nblue: robot (effort, ref)\ngreen: shared ref"
-            : "red: human (force, ref)\nblue: robot (effort, ref)";
+    char legend[256];
+    std::snprintf(legend, sizeof legend,
+                  "red: human (force, ref)\nblue: robot (effort, ref)%s\n"
+                  "arrows: 10 cm = %.3g N",
+                  setup.shared_ref.size() || setup.switching ? "\ngreen: shared ref" : "",
+                  0.1 * newton_per_metre);
     mjr_overlay(mjFONT_NORMAL, mjGRID_BOTTOMRIGHT, viewport, legend, nullptr, &rcon->con);
+    // The strip chart's caption, just above its panel (drawn after the read-back).
+    char caption[128];
+    std::snprintf(caption, sizeof caption, "u_h red, u_r blue: +-%.3g N%s, 0-%.3g s",
+                  chart->force_range(), chart->alpha_shown() ? "; alpha green: 0-1" : "",
+                  setup.duration);
+    const float cx = static_cast<float>(chart->x()) / setup.width;
+    const float cy = static_cast<float>(setup.height - chart->y() + 4) / setup.height;
+    mjr_text(mjFONT_NORMAL, caption, &rcon->con, cx, cy, 0.95f, 0.95f, 0.95f);
   }
 
   void render(const Sample& s, bool overlays, uint8_t* rgb_bottom_up) {
@@ -364,7 +399,12 @@ struct SceneRenderer::Impl {
       have_start = true;
     }
     mjv_updateScene(model.get(), data.get(), &opt, nullptr, &cam, mjCAT_ALL, &vscn->scn);
-    if (overlays) add_overlay_geoms(s);
+    if (overlays && !chart) fix_scales(s);
+    if (overlays) {
+      chart->add(s.t, s.u_h.size() == 1 ? s.u_h[0] : force_norm(s.u_h),
+                 s.u_r.size() == 1 ? s.u_r[0] : force_norm(s.u_r), s.alpha);
+      add_overlay_geoms(s);
+    }
     mjr_render(viewport, &vscn->scn, &rcon->con);
     if (overlays) draw_text(s);
     mjr_readPixels(rgb_bottom_up, nullptr, viewport, &rcon->con);
@@ -380,6 +420,7 @@ std::vector<std::string> SceneRenderer::cameras() const { return impl_->camera_n
 void SceneRenderer::render(const Sample& s, uint8_t* rgb) {
   impl_->render(s, true, impl_->bottom_up.data());
   flip_rows(impl_->bottom_up.data(), rgb, width(), height());
+  impl_->chart->draw(rgb);
 }
 
 void SceneRenderer::render_bare(const Sample& s, uint8_t* rgb_bottom_up) {

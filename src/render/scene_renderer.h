@@ -1,6 +1,7 @@
 // Offscreen rendering of one MuJoCo scene posed from samples, with the overlays of a phrisim
-// video: text (time, controller, alpha, forces), force arrows, reference markers and a fading
-// trace of the end-effector path. Used on the thread that constructed it (its GL context is
+// video: text (time, controller, alpha, forces), force arrows on a fixed scale in front of the
+// handle, reference markers, a fading trace of the end-effector path and a strip chart of the
+// efforts (render/strip_chart.h). Used on the thread that constructed it (its GL context is
 // current there).
 #pragma once
 #include <array>
@@ -35,6 +36,10 @@ struct RenderSetup {
   // position parts (first n entries) of ref_h, ref_r and the CGT shared reference (may be empty).
   Vec ref_h, ref_r, shared_ref;
   bool switching = false;  // controller.type: switching (the label shows the active one)
+  double duration = 0;     // s: the strip chart's time axis (0: 1 s)
+  // N per metre of force arrow (video.force_scale); 0: the largest of |u_h nominal|, |u_h|,
+  // |u_r| in the first frame (a step response's peak) makes a kArrowLength arrow.
+  double force_scale = 0;
 };
 
 // Cameras any scene offers besides its named ones.

@@ -71,6 +71,8 @@ RenderSetup make_setup(const VideoSpec& spec, const Scenario& sc, const Vec& sha
   r.ref_r = positions(sc.task.ref_r, n);
   r.shared_ref = positions(shared_ref, n);
   r.switching = sc.controller.switching;
+  r.duration = sc.sim.duration;
+  r.force_scale = spec.force_scale;
   return r;
 }
 

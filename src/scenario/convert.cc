@@ -792,6 +792,8 @@ Scenario convert_scenario(const YNode& root, const std::string& source_file,
       c.choice(vid, "camera", "video", "side", {"side", "top", "front", "ee", "track", "free"});
   V.backend = c.choice(vid, "backend", "video", "osmesa", {"osmesa", "egl"});
   V.quality = c.choice(vid, "quality", "video", "default", {"default", "fast", "high"});
+  if (const YNode* f = Converter::get(vid, "force_scale"))
+    V.force_scale = c.number(*f, "video.force_scale", Range::positive);
   return s;
 }
 

@@ -166,6 +166,7 @@ std::string scenario_to_yaml(const Scenario& s) {
   line("  camera: " + v.camera);
   line("  backend: " + v.backend);
   line("  quality: " + v.quality);
+  if (v.force_scale > 0) line("  force_scale: " + num(v.force_scale));  // only when given
   return y;
 }
 
@@ -254,6 +255,7 @@ std::string scenario_difference(const Scenario& a, const Scenario& b) {
       d(a.video.camera == b.video.camera, "video.camera"),
       d(a.video.backend == b.video.backend, "video.backend"),
       d(a.video.quality == b.video.quality, "video.quality"),
+      dd(a.video.force_scale, b.video.force_scale, "video.force_scale"),
   };
   std::string diff;
   for (const std::string& c : checks)

@@ -120,6 +120,7 @@ struct VideoSpec {
   std::string camera = "side";
   std::string backend = "osmesa";  // osmesa | egl
   std::string quality = "default";
+  double force_scale = 0;  // N per metre of force arrow; 0: from the run's peak at t = 0
 };
 
 struct Scenario {

@@ -45,7 +45,7 @@ KeySpec make_schema() {
                                           leaf("deadband"), leaf("seed")})}),
        section("metrics", {leaf("windows")}),
        section("video", {leaf("enabled"), leaf("width"), leaf("height"), leaf("fps"),
-                         leaf("camera"), leaf("backend"), leaf("quality")}),
+                         leaf("camera"), leaf("backend"), leaf("quality"), leaf("force_scale")}),
        leaf("sweep")});
 }
 

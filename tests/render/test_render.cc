@@ -13,6 +13,7 @@
 #include "render/gl_context.h"
 #include "render/mp4_encoder.h"
 #include "render/progress_bar.h"
+#include "render/strip_chart.h"
 #include "render/video_recorder.h"
 
 // Mesa's OSMesa keeps a few small per-thread allocations (from OSMesaMakeCurrent) until exit;
@@ -45,6 +46,9 @@ fs::path temp_dir() {
   fs::create_directories(d);
   return d;
 }
+
+// The cart scene with a yellow beacon on a post (its highest object): shows frames are upright.
+const fs::path kBeaconScene = fs::path(PHRISIM_TEST_DATA_DIR) / "render" / "cart_with_beacon.xml";
 
 // 1-DOF paper plant, references 1 and 0.5 m, 1 s.
 Scenario cart_scenario(double duration = 1.0) {
@@ -85,7 +89,8 @@ Sample cart_sample(double t, double x, double force) {
 void record_cart(const fs::path& out, double travel, const VideoSpec& spec = small_spec(),
                  const fs::path& snapshot = {}, double snapshot_t = 0) {
   const Scenario sc = cart_scenario();
-  VideoRecorder rec(spec, sc, out, (Vec(2) << 0.75, 0.0).finished(), RecorderOptions{{}, 0});
+  VideoRecorder rec(spec, sc, out, (Vec(2) << 0.75, 0.0).finished(),
+                    RecorderOptions{kBeaconScene, 0});
   if (!snapshot.empty()) rec.set_snapshot(snapshot_t, snapshot);
   for (double t : VideoRecorder::frame_times(sc.sim.duration, spec.fps)) {
     rec.add_frame(cart_sample(t, travel * t / sc.sim.duration, 20.0 * (1.0 - t)));
@@ -229,12 +234,20 @@ TEST_F(CartVideo, SnapshotPngDecodesAndIsTheFrameAtItsTime) {
   EXPECT_LT(best_diff, 4.0);
 }
 
-// Mean column of the human's reference marker (red sphere, 0.92 0.22 0.18) and its pixel count.
+// Whether pixel (x, y) lies in the strip chart's panel of a frame of this size.
+bool in_chart(const RgbImage& img, int x, int y) {
+  const StripChart c(img.width, img.height, 1.0, 1.0);
+  return x >= c.x() && x < c.x() + c.w() && y >= c.y() && y < c.y() + c.h();
+}
+
+// Mean column of the human's reference marker (red sphere, 0.92 0.22 0.18) and its pixel count
+// (outside the strip chart, whose u_h line is red too).
 std::pair<double, int> red_marker_columns(const RgbImage& img) {
   double cols = 0;
   int count = 0;
   for (int y = 0; y < img.height; ++y)
     for (int x = 0; x < img.width; ++x) {
+      if (in_chart(img, x, y)) continue;
       const uint8_t* p = img.px(x, y);
       if (p[0] > 170 && p[1] < 90 && p[2] < 90) cols += x, ++count;
     }
@@ -268,6 +281,113 @@ TEST(VideoRecorder, HumanMarkerFollowsTheTargetInForce) {
   // The side camera looks along -y at the rail: +x is to the right of the picture.
   EXPECT_GT(col0 - col1, 20.0) << col0 << " " << col1;
   fs::remove_all(out.parent_path());
+}
+
+// Pixels of `img` within `tol` per channel of colour c, inside (or outside) the strip chart.
+int pixels_near(const RgbImage& img, Rgb c, int tol, bool inside_chart) {
+  int n = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      if (in_chart(img, x, y) != inside_chart) continue;
+      const uint8_t* p = img.px(x, y);
+      if (std::abs(p[0] - c.r) <= tol && std::abs(p[1] - c.g) <= tol && std::abs(p[2] - c.b) <= tol)
+        ++n;
+    }
+  return n;
+}
+
+// Reddish and bluish pixels (the arrows' and markers' hues under the scene's lighting).
+int arrow_coloured_pixels(const RgbImage& img) {
+  int n = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      if (in_chart(img, x, y)) continue;
+      const uint8_t* p = img.px(x, y);
+      const bool red = p[0] > 120 && p[0] > 2 * p[1] && p[0] > 2 * p[2];
+      const bool blue = p[2] > 120 && p[2] > 1.6 * p[0] && p[2] > 1.3 * p[1];
+      n += red || blue;
+    }
+  return n;
+}
+
+TEST(StripChart, PositiveEffortsAreDrawnHighNegativeLowInsideThePanel) {
+  // The first half of the run u_h = +range, u_r = -range: the red line on the panel's top
+  // rows, the blue one on its bottom rows; the second half nothing is drawn yet.
+  const int W = 200, H = 100;
+  std::vector<uint8_t> rgb(W * H * 3, 0);
+  StripChart chart(W, H, 2.0, 10.0);
+  chart.add(0.0, 10.0, -10.0, 0.5);
+  chart.add(1.0, 10.0, -10.0, 0.5);
+  chart.draw(rgb.data());
+  auto rows_of = [&](Rgb c, int& lo, int& hi, int& right) {
+    lo = H, hi = -1, right = -1;
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) {
+        const uint8_t* p = &rgb[(y * W + x) * 3];
+        if (p[0] == c.r && p[1] == c.g && p[2] == c.b)
+          lo = std::min(lo, y), hi = std::max(hi, y), right = std::max(right, x);
+      }
+  };
+  int lo, hi, right;
+  rows_of(StripChart::kHuman, lo, hi, right);
+  ASSERT_GE(hi, 0) << "no u_h line";
+  EXPECT_LE(lo, chart.y() + 4);
+  EXPECT_LE(hi, chart.y() + 5);
+  EXPECT_NEAR(right, chart.x() + chart.w() / 2, 3);  // half the run: half the panel
+  rows_of(StripChart::kRobot, lo, hi, right);
+  ASSERT_GE(hi, 0) << "no u_r line";
+  EXPECT_GE(lo, chart.y() + chart.h() - 6);
+  EXPECT_LT(hi, chart.y() + chart.h());
+  rows_of(StripChart::kAlpha, lo, hi, right);
+  EXPECT_EQ(hi, -1) << "alpha did not change: not drawn";
+  EXPECT_FALSE(chart.alpha_shown());
+}
+
+TEST(VideoRecorder, FramesShowTheStripChartAndArrowsOnTheStatedScale) {
+  // Decoded frames: the chart's u_h and u_r lines are in the panel; with video.force_scale
+  // 20 N/m the 20 N force is a 1 m arrow, with 1e6 N/m arrows are under 1 cm and not drawn.
+  const fs::path dir = temp_dir();
+  VideoSpec spec = small_spec();
+  spec.width = 320;
+  spec.height = 240;
+  spec.force_scale = 20;
+  record_cart(dir / "long_arrows.mp4", 0.3, spec);
+  spec.force_scale = 1e6;
+  record_cart(dir / "no_arrows.mp4", 0.3, spec);
+  const DecodedVideo with = decode_file(dir / "long_arrows.mp4");
+  const DecodedVideo without = decode_file(dir / "no_arrows.mp4");
+  ASSERT_EQ(with.frames.size(), 30u);
+  ASSERT_EQ(without.frames.size(), 30u);
+  const RgbImage& a = with.frames[15];
+  EXPECT_GT(pixels_near(a, StripChart::kHuman, 50, true), 40) << "u_h line missing";
+  EXPECT_GT(pixels_near(a, StripChart::kRobot, 50, true), 40) << "u_r line missing";
+  EXPECT_GT(pixels_near(a, StripChart::kPanel, 12, true), 2000) << "chart panel missing";
+  const int arrows = arrow_coloured_pixels(a), none = arrow_coloured_pixels(without.frames[15]);
+  EXPECT_GT(arrows, none + 300) << arrows << " vs " << none;
+  fs::remove_all(dir);
+}
+
+TEST(VideoRecorder, AlphaIsChartedOnlyWhenItChanges) {
+  const fs::path dir = temp_dir();
+  const Scenario sc = cart_scenario();
+  const VideoSpec spec = small_spec();
+  for (bool ramp : {false, true}) {
+    const fs::path out = dir / (ramp ? "ramp.mp4" : "fixed.mp4");
+    VideoRecorder rec(spec, sc, out, {}, RecorderOptions{{}, 0});
+    for (double t : VideoRecorder::frame_times(sc.sim.duration, spec.fps)) {
+      Sample s = cart_sample(t, 0.2 * t, 5.0);
+      s.alpha = ramp ? 0.2 + 0.6 * t : 0.5;
+      rec.add_frame(s);
+    }
+    rec.finish();
+    const DecodedVideo v = decode_file(out);
+    const int green = pixels_near(v.frames.back(), StripChart::kAlpha, 45, true);
+    if (ramp)
+      EXPECT_GT(green, 20);
+    else
+      EXPECT_LT(green, 5);
+  }
+  fs::remove_all(dir);
 }
 
 // The fallback codec writes a file of the same shape (frames, rate, duration, size).

@@ -1,0 +1,51 @@
+<!-- For tests only: models/cart/scene.xml plus a yellow beacon on a post, the highest object
+     of the scene, which shows whether frames are upright. Keep the rest equal to that file.
+     A cart on a rail: what videos of the linear engine show. The cart's slide joints x, y, z
+     take the displacements dx_1..dx_3 of the linear plant (a 1-DOF run moves it along the rail,
+     the x axis). The body "handle" is the end effector the overlays attach to. The yellow
+     beacon on the post is the highest object of the scene (tests use it to check that frames
+     are upright). Cameras: side, top, front, ee (rides with the cart). -->
+<mujoco model="cart">
+  <compiler angle="radian"/>
+  <option timestep="0.001" gravity="0 0 0"/>
+  <visual>
+    <headlight ambient="0.3 0.3 0.3" diffuse="0.4 0.4 0.4" specular="0 0 0"/>
+    <quality shadowsize="2048"/>
+  </visual>
+  <asset>
+    <texture name="grid" type="2d" builtin="checker" rgb1="0.30 0.33 0.36" rgb2="0.24 0.26 0.29"
+             width="256" height="256"/>
+    <material name="floor" texture="grid" texrepeat="8 8" reflectance="0.05"/>
+    <material name="rail" rgba="0.55 0.57 0.60 1"/>
+    <material name="cart" rgba="0.20 0.45 0.75 1"/>
+    <material name="handle" rgba="0.85 0.85 0.85 1"/>
+    <material name="beacon" rgba="1 0.9 0 1" emission="1"/>
+  </asset>
+  <worldbody>
+    <light name="sun" pos="0.5 -1 3" dir="0 0.3 -1" directional="true" castshadow="true"
+           diffuse="0.6 0.6 0.6"/>
+    <geom name="floor" type="plane" size="4 4 0.05" material="floor"/>
+    <geom name="rail" type="box" pos="0.5 0 0.03" size="1.2 0.03 0.03" material="rail"/>
+    <geom name="stop_low" type="box" pos="-0.72 0 0.08" size="0.02 0.06 0.08" material="rail"/>
+    <geom name="stop_high" type="box" pos="1.72 0 0.08" size="0.02 0.06 0.08" material="rail"/>
+    <geom name="post" type="cylinder" fromto="1.4 0.6 0 1.4 0.6 1.05" size="0.015"
+          material="rail"/>
+    <geom name="beacon" type="sphere" pos="1.4 0.6 1.1" size="0.06" material="beacon"/>
+    <camera name="side" pos="0.5 -2.1 0.8" xyaxes="1 0 0 0 0.2 1"/>
+    <camera name="top" pos="0.5 0 3.2" xyaxes="1 0 0 0 1 0"/>
+    <camera name="front" pos="3.2 0 0.9" xyaxes="0 1 0 -0.3 0 1"/>
+    <body name="cart" pos="0 0 0.11">
+      <joint name="x" type="slide" axis="1 0 0"/>
+      <joint name="y" type="slide" axis="0 1 0"/>
+      <joint name="z" type="slide" axis="0 0 1"/>
+      <geom name="cart" type="box" size="0.12 0.08 0.05" material="cart" mass="10"/>
+      <camera name="ee" pos="-0.6 -0.9 0.5" mode="targetbody" target="handle"/>
+      <body name="handle" pos="0 0 0.12">
+        <geom name="grip" type="capsule" fromto="0 -0.06 0 0 0.06 0" size="0.02"
+              material="handle"/>
+        <geom name="stem" type="cylinder" fromto="0 0 -0.07 0 0 -0.02" size="0.012"
+              material="handle"/>
+      </body>
+    </body>
+  </worldbody>
+</mujoco>
