@@ -1,9 +1,19 @@
 #!/usr/bin/env bash
-# Configures and builds phrisim. Usage: scripts/build.sh [BUILD_DIR] [extra cmake args...]
+# Configures and builds phrisim. Usage: scripts/build.sh [BUILD_DIR] [--target T]... [cmake args...]
+# Without --target everything is built (the binary, tests, benchmarks); scripts/demo.sh builds
+# only `--target phrisim`. ccache is used when it is installed.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-$root/build}"
 shift || true
+targets=()
+cmake_args=()
+while [ $# -gt 0 ]; do
+  if [ "$1" = "--target" ]; then targets+=(--target "$2"); shift 2; else cmake_args+=("$1"); shift; fi
+done
+if command -v ccache >/dev/null; then
+  cmake_args+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+fi
 jobs="$(nproc 2>/dev/null || echo 2)"
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
-cmake --build "$build" -j "$jobs"
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release "${cmake_args[@]}" >/dev/null
+cmake --build "$build" -j "$jobs" "${targets[@]}"

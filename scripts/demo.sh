@@ -6,8 +6,8 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 results="$(realpath -m "${1:-$root/results}")"
 "$root/scripts/deps.sh"
-echo "== building phrisim (Release) into $root/build"
-"$root/scripts/build.sh" "$root/build"
+echo "== building phrisim (Release) into $root/build: the binary only, not the tests or benchmarks"
+"$root/scripts/build.sh" "$root/build" --target phrisim
 phrisim="$root/build/phrisim"
 py=/usr/bin/python3
 
@@ -26,7 +26,7 @@ echo "== the Cartesian game in 6 DOF on the UR5 (position and orientation, coupl
 "$phrisim" run "$root/scenarios/ur5/six_dof_coupled.yaml" --set sim.engine=linear -o "$results/ur5_six_dof_linear"
 
 echo "== plots"
-"$py" "$root/scripts/plot_paper.py" "$results/paper" "$results/plots"
+"$py" "$root/scripts/plot_paper.py" "$results/paper" -o "$results/plots"
 "$py" "$root/scripts/plot_experiment.py" "$results/ur5_experiment_ioc" -o "$results/plots"
 "$py" "$root/scripts/plot_six_dof.py" "$results/ur5_six_dof" "$results/ur5_six_dof_linear" -o "$results/plots"
 
@@ -41,6 +41,6 @@ phrisim demo done.
   ... with the IOC human : $results/ur5_experiment_ioc/
   paper simulations      : $results/paper/            (sim1, sim2, sim3, fig4)
   UR5 in 6 DOF           : $results/ur5_six_dof/      (and the linear model: ur5_six_dof_linear/)
-  plots (PNG and PDF)    : $results/plots/   (sim1-3, fig4, fig5_alpha0.5, fig6_human_cost, eu_table.md, six_dof)
+  plots (PNG and PDF)    : $results/plots/   (fig1-fig4, fig5_alpha0.5, fig6_human_cost, eu_table.md, six_dof)
   video                  : $results/ur5_cgt_alpha0.5.mp4   (still: $results/ur5_cgt_alpha0.5.png)
 MSG
