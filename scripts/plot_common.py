@@ -5,6 +5,7 @@ imported only when a figure is drawn (Agg, no display), and one colour cycle wit
 import argparse
 import csv
 import os
+import re
 import sys
 
 EXIT_USAGE = 2
@@ -87,3 +88,14 @@ def read_columns(path):
 def read_index(folder):
     with open(os.path.join(folder, "index.csv"), newline="") as f:
         return list(csv.DictReader(f))
+
+
+def read_references(folder):
+    """task.ref_h and task.ref_r of the point (first component) from scenario.resolved.yaml."""
+    refs = {}
+    with open(os.path.join(folder, "scenario.resolved.yaml")) as f:
+        for line in f:
+            m = re.match(r"\s+(ref_h|ref_r): \[([^,\]]+)", line)
+            if m:
+                refs[m.group(1)] = float(m.group(2))
+    return refs

@@ -18,27 +18,16 @@ import csv
 import json
 import math
 import os
-import re
 import sys
 
 sys.dont_write_bytecode = True  # importing plot_common leaves no __pycache__ in scripts/
-from plot_common import add_out, fail, parser, pyplot, read_columns, require_dir, save
+from plot_common import (add_out, fail, parser, pyplot, read_columns, read_references,
+                         require_dir, save)
 
 CONTROLLERS = ["cgt", "lqr", "ncgt"]
 
 
 read_trajectory = read_columns
-
-
-def read_references(folder):
-    """task.ref_h and task.ref_r of the point (first component) from scenario.resolved.yaml."""
-    refs = {}
-    with open(os.path.join(folder, "scenario.resolved.yaml")) as f:
-        for line in f:
-            m = re.match(r"\s+(ref_h|ref_r): \[([^,\]]+)", line)
-            if m:
-                refs[m.group(1)] = float(m.group(2))
-    return refs
 
 
 def read_points(results):

@@ -18,7 +18,7 @@ import sys
 
 sys.dont_write_bytecode = True  # importing plot_common leaves no __pycache__ in scripts/
 from plot_common import (COLOURS, LINESTYLE, add_out, fail, parser, pyplot, read_columns,
-                         read_index, require_dir, save)
+                         read_index, read_references, require_dir, save)
 
 FIGURES = [("sim1", "fig1"), ("sim2", "fig2"), ("sim3", "fig3"), ("fig4", "fig4")]
 
@@ -44,8 +44,9 @@ def response_figure(folder, out, name, key, title, types=("cgt", "lqr", "ncgt"))
         axes[0].plot(t["t"], t["x_1"], LINESTYLE[ctype], color=c, label=label)
         axes[1].plot(t["t"], t["uh_1"], LINESTYLE[ctype], color=c)
         axes[2].plot(t["t"], t["ur_1"], LINESTYLE[ctype], color=c)
-    axes[0].axhline(1.0, color="0.4", lw=0.7, ls="-.", label="ref_h = 1 m")
-    axes[0].axhline(0.5, color="0.6", lw=0.7, ls="-.", label="ref_r = 0.5 m")
+    refs = read_references(os.path.join(folder, rows[0]["folder"]))
+    axes[0].axhline(refs["ref_h"], color="0.35", lw=0.8, ls="-.", label=f"ref_h = {refs['ref_h']:g} m")
+    axes[0].axhline(refs["ref_r"], color="0.6", lw=0.8, ls="-.", label=f"ref_r = {refs['ref_r']:g} m")
     axes[0].set_ylabel("position x [m]")
     axes[1].set_ylabel("human effort u_h [N]")
     axes[2].set_ylabel("robot effort u_r [N]")
@@ -59,7 +60,7 @@ def response_figure(folder, out, name, key, title, types=("cgt", "lqr", "ncgt"))
 
 
 def cost_figure(folder, out, window):
-    from matplotlib.ticker import LogLocator, LogFormatterSciNotation
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
     plt = pyplot()
     rows = [r for r in read_index(folder) if r["status"] == "ok"]
     if rows and f"J_h_{window}" not in rows[0]:
@@ -75,15 +76,13 @@ def cost_figure(folder, out, window):
                 label=f"J_h, {ctype.upper()}")
         ax.plot(a, [p[2] for p in pts], LINESTYLE[ctype], color="tab:red",
                 label=f"J_r, {ctype.upper()}")
-    ax.set_xlabel("Pareto weight alpha (CGT; LQR and NCGT weights from alpha as in the paper)")
+    ax.set_xlabel("alpha (Pareto weight of the game)")
     ax.set_ylabel(f"cost over [0, {window}] s: J_h (blue), J_r (red)")
     ax.set_yscale("log")
-    ax.yaxis.set_major_locator(LogLocator(base=10))
-    ax.yaxis.set_minor_locator(LogLocator(base=10, subs=(2, 5)))
-    ax.yaxis.set_major_formatter(LogFormatterSciNotation(base=10))
-    ax.yaxis.set_minor_formatter(LogFormatterSciNotation(base=10, labelOnlyBase=False,
-                                                         minor_thresholds=(3, 1)))
-    ax.tick_params(axis="y", which="minor", labelsize=7)
+    # Ticks at 1, 2, 5 x 10^k written as plain numbers (0.1, 0.2, 0.5, 1, 2): readable at a glance.
+    ax.yaxis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+    ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    ax.yaxis.set_minor_formatter(NullFormatter())
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=8, ncol=3)
     ax.set_title("Fig. 4: human cost J_h and robot cost J_r against alpha")
