@@ -56,7 +56,8 @@ def synopsis(readme):
 def check_synopsis(readme, phrisim, problems):
     syn = synopsis(readme)
     top = subprocess.run([phrisim, "--help"], capture_output=True, text=True).stdout
-    commands = re.findall(r"^\s{2}(\w+)\s{2,}", top.split("SUBCOMMANDS:", 1)[-1], re.M)
+    listed = re.split(r"^subcommands:", top, maxsplit=1, flags=re.M | re.I)
+    commands = re.findall(r"^\s{2}(\w+)\s{2,}", listed[-1], re.M) if len(listed) == 2 else []
     if not commands:
         problems.append("phrisim --help lists no subcommands (cannot check the synopsis)")
     for cmd in commands:
@@ -67,10 +68,12 @@ def check_synopsis(readme, phrisim, problems):
             problems.append(f"README.md synopsis: no line for `phrisim {' '.join(words)}`")
             continue
         line = next(l for l in syn.split("\n") if re.search(rf"phrisim {' '.join(words)}\b", l))
-        for opt in re.findall(r"^\s+(?:-\w,)?(--[\w-]+)", help_text, re.M):
+        for short, opt in re.findall(r"^\s+(-\w)?,?(--[\w-]+)", help_text, re.M):
             if opt == "--help":
                 continue
-            if opt not in line:
+            # Either spelling will do: `-o DIR` or `--output DIR`.
+            named = opt in line or (short and re.search(rf"(^|[\s\[]){short}\b", line))
+            if not named:
                 problems.append(f"README.md synopsis: `phrisim {' '.join(words)}` lacks {opt}")
 
 
