@@ -386,9 +386,9 @@ struct SceneRenderer::Impl {
     std::snprintf(caption, sizeof caption, "u_h red, u_r blue: +-%.3g N%s, 0-%.3g s",
                   chart->force_range(), chart->alpha_shown() ? "; alpha green: 0-1" : "",
                   setup.duration);
-    const float cx = static_cast<float>(chart->x()) / setup.width;
-    const float cy = static_cast<float>(setup.height - chart->y() + 4) / setup.height;
-    mjr_text(mjFONT_NORMAL, caption, &rcon->con, cx, cy, 0.95f, 0.95f, 0.95f);
+    const int line = rcon->con.charHeight + 8;
+    const mjrRect above{chart->x(), setup.height - chart->y() + 2, chart->w(), line};
+    mjr_overlay(mjFONT_NORMAL, mjGRID_BOTTOMLEFT, above, caption, nullptr, &rcon->con);
   }
 
   void render(const Sample& s, bool overlays, uint8_t* rgb_bottom_up) {

@@ -63,8 +63,8 @@ void StripChart::put(uint8_t* rgb, int x, int y, Rgb c) const {
 
 // A vertical run of pixels from y_a to y_b (either order), two pixels wide so lines survive
 // yuv420p's halved chroma.
-void StripChart::span(uint8_t* rgb, int x, int y_a, int y_b, Rgb c) const {
-  const int lo = std::min(y_a, y_b), hi = std::max(y_a, y_b);
+void StripChart::span(uint8_t* rgb, int x, int y_a, int y_b, Rgb c, int pad) const {
+  const int lo = std::min(y_a, y_b) - pad, hi = std::max(y_a, y_b) + pad;
   for (int y = lo; y <= hi + 1; ++y) {
     put(rgb, x, y, c);
     put(rgb, x + 1, y, c);
@@ -79,17 +79,18 @@ void StripChart::draw(uint8_t* rgb) const {
     }
   const int zero = row_of_force(0.0);
   for (int x = x0_ + 1; x < x0_ + w_ - 1; x += 2) put(rgb, x, zero, kAxis);  // dotted u = 0
-  auto curve = [&](const std::vector<float>& v, Rgb c, bool alpha) {
+  auto curve = [&](const std::vector<float>& v, Rgb c, bool alpha, int pad) {
     for (int i = 0; i <= last_col_; ++i) {
       const int prev = i > 0 ? i - 1 : 0;
       const int ya = alpha ? row_of_alpha(v[prev]) : row_of_force(v[prev]);
       const int yb = alpha ? row_of_alpha(v[i]) : row_of_force(v[i]);
-      span(rgb, x0_ + 2 + i, ya, yb, c);
+      span(rgb, x0_ + 2 + i, ya, yb, c, pad);
     }
   };
-  if (alpha_changed_) curve(alpha_, kAlpha, true);
-  curve(ur_, kRobot, false);
-  curve(uh_, kHuman, false);
+  // u_h wide under u_r narrow: equal efforts (CGT with symmetric weights) show both colours.
+  if (alpha_changed_) curve(alpha_, kAlpha, true, 0);
+  curve(uh_, kHuman, false, 1);
+  curve(ur_, kRobot, false, 0);
 }
 
 }  // namespace phrisim
