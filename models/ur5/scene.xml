@@ -52,7 +52,7 @@
     </body>
 
     <!-- side: the arm from table top to elbow fills more than half the picture's height -->
-    <camera name="side" pos="0 -1.15 1.1" xyaxes="1 0 0 0 0.08 1" fovy="45"/>
+    <camera name="side" pos="-0.05 -1.25 1.12" xyaxes="1 0 0 0 0.1 1" fovy="45"/>
     <camera name="front" pos="2.2 -0.3 1.45" xyaxes="0 1 0 -0.25 0 0.97" fovy="45"/>
     <camera name="top" pos="0 -0.3 3.0" xyaxes="1 0 0 0 1 0" fovy="45"/>
     <camera name="ee" mode="targetbody" target="handle" pos="0.5 -1.1 1.4" fovy="40"/>

@@ -20,7 +20,7 @@ constexpr size_t kTraceSegments = 30;    // line geoms drawn for it
 constexpr double kArrowLength = 0.4;     // m: the default scale draws the t = 0 peak this long
 constexpr int kFullTextHeight = 360;     // rows: below, a one-line text overlay
 constexpr double kArrowFloor = 1.0;      // N: the default scale's peak is at least this
-constexpr double kArrowsForward = 0.12;  // m towards the camera: arrows in front of the arm
+constexpr double kArrowsForward = 0.08;  // m towards the camera: arrows in front of the arm
 
 // Colours: human red, robot blue, shared reference green.
 constexpr float kHumanRgba[4] = {0.92f, 0.22f, 0.18f, 1.0f};
@@ -328,7 +328,7 @@ struct SceneRenderer::Impl {
     a[2] += z_offset;
     const Vec len = f / newton_per_metre;
     if (force_norm(len) < 0.01) return;  // under 1 cm: nothing to draw
-    add_connector(mjGEOM_ARROW, 0.03, a, task_point(a, len), rgba);
+    add_connector(mjGEOM_ARROW, 0.02, a, task_point(a, len), rgba);
   }
 
   void add_overlay_geoms(const Sample& s) {

@@ -45,12 +45,12 @@ void StripChart::add(double t, double u_h, double u_r, double alpha) {
 int StripChart::row_of_force(double f) const {
   const double half = 0.5 * (h_ - 4);
   const double v = std::clamp(f / range_, -1.0, 1.0);
-  return y0_ + 2 + static_cast<int>(std::lround(half - v * half));
+  return (y0_ + 2 + static_cast<int>(std::lround(half - v * half))) & ~1;  // even: see span()
 }
 
 int StripChart::row_of_alpha(double a) const {
   const double v = std::clamp(a, 0.0, 1.0);
-  return y0_ + 2 + static_cast<int>(std::lround((1.0 - v) * (h_ - 4)));
+  return (y0_ + 2 + static_cast<int>(std::lround((1.0 - v) * (h_ - 4)))) & ~1;
 }
 
 void StripChart::put(uint8_t* rgb, int x, int y, Rgb c) const {
@@ -61,11 +61,13 @@ void StripChart::put(uint8_t* rgb, int x, int y, Rgb c) const {
   p[2] = c.b;
 }
 
-// A vertical run of pixels from y_a to y_b (either order), two pixels wide so lines survive
-// yuv420p's halved chroma.
-void StripChart::span(uint8_t* rgb, int x, int y_a, int y_b, Rgb c, int pad) const {
-  const int lo = std::min(y_a, y_b) - pad, hi = std::max(y_a, y_b) + pad;
-  for (int y = lo; y <= hi + 1; ++y) {
+// A vertical run of pixels from y_a to y_b (either order) moved by `shift` rows, two pixels
+// wide and at least two tall: the rows come in even pairs, which survive yuv420p's chroma
+// (halved in both directions) as the line's own colour.
+void StripChart::span(uint8_t* rgb, int x, int y_a, int y_b, Rgb c, int shift) const {
+  const int lo = std::max(y0_ + 1, std::min(y_a, y_b) + shift);  // inside the panel's border
+  const int hi = std::min(y0_ + h_ - 2, std::max(y_a, y_b) + shift + 1);
+  for (int y = lo; y <= hi; ++y) {
     put(rgb, x, y, c);
     put(rgb, x + 1, y, c);
   }
@@ -79,17 +81,17 @@ void StripChart::draw(uint8_t* rgb) const {
     }
   const int zero = row_of_force(0.0);
   for (int x = x0_ + 1; x < x0_ + w_ - 1; x += 2) put(rgb, x, zero, kAxis);  // dotted u = 0
-  auto curve = [&](const std::vector<float>& v, Rgb c, bool alpha, int pad) {
+  auto curve = [&](const std::vector<float>& v, Rgb c, bool alpha, int shift) {
     for (int i = 0; i <= last_col_; ++i) {
       const int prev = i > 0 ? i - 1 : 0;
       const int ya = alpha ? row_of_alpha(v[prev]) : row_of_force(v[prev]);
       const int yb = alpha ? row_of_alpha(v[i]) : row_of_force(v[i]);
-      span(rgb, x0_ + 2 + i, ya, yb, c, pad);
+      span(rgb, x0_ + 2 + i, ya, yb, c, shift);
     }
   };
-  // u_h wide under u_r narrow: equal efforts (CGT with symmetric weights) show both colours.
+  // u_h two rows above u_r: equal efforts (CGT with symmetric weights) show both colours.
   if (alpha_changed_) curve(alpha_, kAlpha, true, 0);
-  curve(uh_, kHuman, false, 1);
+  curve(uh_, kHuman, false, -2);
   curve(ur_, kRobot, false, 0);
 }
 

@@ -38,7 +38,7 @@ class StripChart {
   int row_of_force(double f) const;
   int row_of_alpha(double a) const;
   void put(uint8_t* rgb, int x, int y, Rgb c) const;
-  void span(uint8_t* rgb, int x, int y_a, int y_b, Rgb c, int pad) const;
+  void span(uint8_t* rgb, int x, int y_a, int y_b, Rgb c, int shift) const;
 
   int width_, height_, x0_, y0_, w_, h_;
   double duration_, range_;

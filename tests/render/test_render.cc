@@ -71,6 +71,8 @@ VideoSpec small_spec() {
   v.height = 180;
   v.fps = 30;
   v.camera = "side";
+  // Arrows under 1 cm, so not drawn, unless a test wants them.
+  v.force_scale = 1e6;
   return v;
 }
 
@@ -112,6 +114,26 @@ std::pair<double, int> beacon_rows(const RgbImage& img) {
     }
   }
   return {count ? rows / count : -1, count};
+}
+
+// Whether pixel (x, y) lies in the strip chart's panel of a frame of this size.
+bool in_chart(const RgbImage& img, int x, int y) {
+  const StripChart c(img.width, img.height, 1.0, 1.0);
+  return x >= c.x() && x < c.x() + c.w() && y >= c.y() && y < c.y() + c.h();
+}
+
+// Mean absolute difference per channel of two frames outside the strip chart.
+double mean_abs_diff_outside_chart(const RgbImage& a, const RgbImage& b) {
+  double sum = 0;
+  long n = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) {
+      if (in_chart(a, x, y)) continue;
+      const uint8_t *p = a.px(x, y), *q = b.px(x, y);
+      for (int c = 0; c < 3; ++c) sum += std::abs(p[c] - q[c]);
+      n += 3;
+    }
+  return n ? sum / n : 0.0;
 }
 
 TEST(FrameTimes, CountIsDurationTimesFpsAndAllInsideTheRun) {
@@ -204,9 +226,10 @@ TEST_F(CartVideo, FramesChangeAsTheCartMovesAndLessWhenItStands) {
   record_cart(still, 0.0);
   const DecodedVideo s = decode_file(still);
   ASSERT_EQ(s.frames.size(), video_->frames.size());
-  const double moving = mean_abs_diff(video_->frames.front(), video_->frames.back());
-  const double standing = mean_abs_diff(s.frames.front(), s.frames.back());
-  // Standing still, only the overlays (text, arrows) change.
+  // Outside the strip chart (which fills in as the run goes on, moving or not).
+  const double moving = mean_abs_diff_outside_chart(video_->frames.front(), video_->frames.back());
+  const double standing = mean_abs_diff_outside_chart(s.frames.front(), s.frames.back());
+  // Standing still, only the overlays (text; arrows are off in small_spec) change.
   EXPECT_GT(moving, 2.0);
   EXPECT_GT(moving, 3.0 * standing);
   // And the moving cart changes the picture step by step, not only at the end.
@@ -232,12 +255,6 @@ TEST_F(CartVideo, SnapshotPngDecodesAndIsTheFrameAtItsTime) {
   EXPECT_GE(best, 14u);
   EXPECT_LE(best, 16u);
   EXPECT_LT(best_diff, 4.0);
-}
-
-// Whether pixel (x, y) lies in the strip chart's panel of a frame of this size.
-bool in_chart(const RgbImage& img, int x, int y) {
-  const StripChart c(img.width, img.height, 1.0, 1.0);
-  return x >= c.x() && x < c.x() + c.w() && y >= c.y() && y < c.y() + c.h();
 }
 
 // Mean column of the human's reference marker (red sphere, 0.92 0.22 0.18) and its pixel count
@@ -296,18 +313,20 @@ int pixels_near(const RgbImage& img, Rgb c, int tol, bool inside_chart) {
   return n;
 }
 
-// Reddish and bluish pixels (the arrows' and markers' hues under the scene's lighting).
-int arrow_coloured_pixels(const RgbImage& img) {
-  int n = 0;
-  for (int y = 0; y < img.height; ++y)
-    for (int x = 0; x < img.width; ++x) {
-      if (in_chart(img, x, y)) continue;
-      const uint8_t* p = img.px(x, y);
-      const bool red = p[0] > 120 && p[0] > 2 * p[1] && p[0] > 2 * p[2];
-      const bool blue = p[2] > 120 && p[2] > 1.6 * p[0] && p[2] > 1.3 * p[1];
-      n += red || blue;
+// Pixels outside the strip chart where `a` differs from `b` by more than 60 in a channel and
+// `a` is red-dominant (red) or blue-dominant (blue).
+std::pair<int, int> red_and_blue_differences(const RgbImage& a, const RgbImage& b) {
+  int red = 0, blue = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) {
+      if (in_chart(a, x, y)) continue;
+      const uint8_t *p = a.px(x, y), *q = b.px(x, y);
+      const int d = std::max({std::abs(p[0] - q[0]), std::abs(p[1] - q[1]), std::abs(p[2] - q[2])});
+      if (d <= 60) continue;
+      red += p[0] > p[1] + 50 && p[0] > p[2] + 50;
+      blue += p[2] > p[0] + 50 && p[2] > p[1] + 20;
     }
-  return n;
+  return {red, blue};
 }
 
 TEST(StripChart, PositiveEffortsAreDrawnHighNegativeLowInsideThePanel) {
@@ -362,8 +381,11 @@ TEST(VideoRecorder, FramesShowTheStripChartAndArrowsOnTheStatedScale) {
   EXPECT_GT(pixels_near(a, StripChart::kHuman, 50, true), 40) << "u_h line missing";
   EXPECT_GT(pixels_near(a, StripChart::kRobot, 50, true), 40) << "u_r line missing";
   EXPECT_GT(pixels_near(a, StripChart::kPanel, 12, true), 2000) << "chart panel missing";
-  const int arrows = arrow_coloured_pixels(a), none = arrow_coloured_pixels(without.frames[15]);
-  EXPECT_GT(arrows, none + 300) << arrows << " vs " << none;
+  // The only difference between the two videos is the arrows: a red one (human, 10 N = 0.5 m)
+  // and a blue one (robot, 5 N = 0.25 m).
+  const auto [red, blue] = red_and_blue_differences(a, without.frames[15]);
+  EXPECT_GT(red, 150) << "no red arrow";
+  EXPECT_GT(blue, 80) << "no blue arrow";
   fs::remove_all(dir);
 }
 
