@@ -41,10 +41,10 @@ def run(phrisim, scenario, out, sets=()):
 read_csv = read_columns
 
 
-def mind_change(phrisim, results, out):
+def mind_change(phrisim, results_dir, out):
     results = {}
     for key, label in CONTROLLERS:
-        d = os.path.join(results, "mind_change_" + key)
+        d = os.path.join(results_dir, "mind_change_" + key)
         summ = run(phrisim, os.path.join(SCEN, "mind_change_%s.yaml" % key), d)
         traj = read_csv(os.path.join(d, "trajectory.csv"))
         if "alpha" not in traj:
@@ -91,8 +91,8 @@ def mind_change(phrisim, results, out):
             abs(r["final_uh"]), r["peak_ur"], r["alpha_final"], sw))
 
 
-def handover(phrisim, results, out):
-    d = os.path.join(results, "handover_schedule")
+def handover(phrisim, results_dir, out):
+    d = os.path.join(results_dir, "handover_schedule")
     subprocess.run([phrisim, "run", os.path.join(SCEN, "handover_schedule.yaml"), "-o", d],
                    check=True, capture_output=True)
     plt = pyplot()

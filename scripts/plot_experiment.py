@@ -108,7 +108,7 @@ def main():
         for r in range(3):
             ax[r, c].grid(alpha=0.3)
             ax[r, c].axvline(args.window, color="0.4", lw=0.8, ls=":")
-        ax[0, c].annotate(f"cost window ends, t = {args.window:g} s", (args.window, 0.02),
+        ax[0, c].annotate(f"cost window ends, t = {args.window:g} s", (args.window, 0.75),
                           xycoords=("data", "axes fraction"), xytext=(3, 0),
                           textcoords="offset points", fontsize=7, color="0.3")
         ax[2, c].set_xlabel("t [s]")
