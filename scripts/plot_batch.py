@@ -72,7 +72,19 @@ def main():
     ap.add_argument("batch_dir", metavar="BATCH_DIR", help="the batch's output folder")
     ap.add_argument("names", metavar="NAME", nargs="+", help="files of the batch with a sweep")
     add_out(ap, "BATCH_DIR/plots")
+    ap.add_argument("--wait-for-go", action="store_true",
+                    help="import matplotlib, then wait for a line 'plot' on standard input "
+                         "(anything else: exit 0 without plotting); `phrisim batch` starts the "
+                         "script so while its points run")
     args = ap.parse_args()
+    if args.wait_for_go:
+        try:
+            pyplot()
+        except ImportError:
+            print("plot_batch.py: error: matplotlib is not available", file=sys.stderr)
+            return 3
+        if sys.stdin.readline().strip() != "plot":
+            return 0
     require_dir(args.batch_dir, "the output folder of `phrisim batch`")
     tables = []
     for name in args.names:

@@ -171,6 +171,9 @@ BatchResult run_batch(const std::vector<LoadedScenario>& files, const BatchOptio
 
   RunOptions run_opt;
   if (needs_ur5) run_opt.ur5 = load_ur5_scene();  // one immutable mjModel for every worker
+  std::optional<PlotProcess> plotter;             // imports matplotlib while the points run
+  if (!opt.shard.active() && opt.plots && !swept_file_names(records).empty())
+    plotter.emplace(root, swept_file_names(records));
 
   // Workers take jobs in order; the calling thread collects outcomes, draws the progress and
   // rewrites the indexes (at most once a second, and at the end).
@@ -253,7 +256,7 @@ BatchResult run_batch(const std::vector<LoadedScenario>& files, const BatchOptio
     std::fill(dirty.begin(), dirty.end(), true);
     flush_indexes();
     write_report(root, records, outcomes, opt.plots && !result.signal,
-                 result.signal == 0 && done == jobs.size());
+                 result.signal == 0 && done == jobs.size(), plotter ? &*plotter : nullptr);
   }
   return result;
 }

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -193,9 +194,9 @@ std::string number_cell(const json& j, const char* key) {
   return fmt_double(j[key].get<double>());
 }
 
-// Runs /usr/bin/python3 scripts/plot_batch.py ROOT NAME... ; true when it exited 0.
-bool run_plot_script(const fs::path& root, const std::vector<std::string>& names,
-                     std::string* why) {
+}  // namespace
+
+PlotProcess::PlotProcess(const fs::path& root, const std::vector<std::string>& names) {
   const fs::path python = "/usr/bin/python3";
   fs::path script;
   try {
@@ -204,24 +205,33 @@ bool run_plot_script(const fs::path& root, const std::vector<std::string>& names
   }
   std::error_code ec;
   if (!fs::exists(python, ec)) {
-    *why = "/usr/bin/python3 is not installed";
-    return false;
+    why_ = "/usr/bin/python3 is not installed";
+    return;
   }
   if (script.empty() || !fs::exists(script, ec)) {
-    *why = "scripts/plot_batch.py was not found";
-    return false;
+    why_ = "scripts/plot_batch.py was not found";
+    return;
   }
-  std::vector<std::string> args = {python.string(), script.string(), root.string()};
+  int sv[2];  // a socket, not a pipe: send(MSG_NOSIGNAL) to a dead child raises no SIGPIPE
+  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0) {
+    why_ = "cannot start python";
+    return;
+  }
+  std::vector<std::string> args = {python.string(), script.string(), "--wait-for-go",
+                                   root.string()};
   args.insert(args.end(), names.begin(), names.end());
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
-  const pid_t pid = ::fork();
-  if (pid < 0) {
-    *why = "cannot start python";
-    return false;
+  pid_ = ::fork();
+  if (pid_ < 0) {
+    ::close(sv[0]);
+    ::close(sv[1]);
+    why_ = "cannot start python";
+    return;
   }
-  if (pid == 0) {
+  if (pid_ == 0) {
+    ::dup2(sv[1], 0);
     const int null = ::open("/dev/null", O_WRONLY);
     if (null >= 0) ::dup2(null, 1);
     sigset_t none;  // the batch blocks SIGINT/SIGTERM in its threads; the plotter must not
@@ -230,17 +240,37 @@ bool run_plot_script(const fs::path& root, const std::vector<std::string>& names
     ::execv(argv[0], argv.data());
     ::_exit(127);
   }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  ::close(sv[1]);
+  to_child_ = sv[0];
+}
+
+PlotProcess::~PlotProcess() { finish(false, nullptr); }
+
+bool PlotProcess::finish(bool plot, std::string* why) {
+  if (pid_ <= 0) {
+    if (why) *why = why_;
+    return false;
   }
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return true;
-  *why = WIFEXITED(status) && WEXITSTATUS(status) == 3
-             ? "matplotlib is not available to /usr/bin/python3"
-             : "scripts/plot_batch.py failed";
+  if (plot) ::send(to_child_, "plot\n", 5, MSG_NOSIGNAL);
+  ::close(to_child_);  // without "plot" the script exits at once
+  int status = 0;
+  while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+  }
+  pid_ = -1;
+  if (plot && WIFEXITED(status) && WEXITSTATUS(status) == 0) return true;
+  if (why)
+    *why = WIFEXITED(status) && WEXITSTATUS(status) == 3
+               ? "matplotlib is not available to /usr/bin/python3"
+               : "scripts/plot_batch.py failed";
   return false;
 }
 
-}  // namespace
+std::vector<std::string> swept_file_names(const std::vector<FileRecord>& files) {
+  std::vector<std::string> names;
+  for (const FileRecord& f : files)
+    if (f.has_sweep) names.push_back(f.name);
+  return names;
+}
 
 void write_indexes(const fs::path& root, const std::vector<FileRecord>& files,
                    const Outcomes& outcomes, const std::vector<bool>& which) {
@@ -250,7 +280,7 @@ void write_indexes(const fs::path& root, const std::vector<FileRecord>& files,
 }
 
 void write_report(const fs::path& root, const std::vector<FileRecord>& files,
-                  const Outcomes& outcomes, bool plots, bool complete) {
+                  const Outcomes& outcomes, bool plots, bool complete, PlotProcess* plotter) {
   size_t total = 0, done = 0, failed = 0;
   for (size_t f = 0; f < files.size(); ++f)
     for (const auto& o : outcomes[f]) {
@@ -265,13 +295,13 @@ void write_report(const fs::path& root, const std::vector<FileRecord>& files,
   } else if (!complete) {
     plot_note = "Plots: not made (the batch was interrupted).";
   } else {
-    std::vector<std::string> names;
-    for (const FileRecord& f : files)
-      if (f.has_sweep) names.push_back(f.name);
+    const std::vector<std::string> names = swept_file_names(files);
+    std::optional<PlotProcess> started_here;
+    if (!plotter && !names.empty()) plotter = &started_here.emplace(root, names);
     std::string why;
     if (names.empty()) {
       plot_note = "Plots: none (no file has a sweep).";
-    } else if (run_plot_script(root, names, &why)) {
+    } else if (plotter->finish(true, &why)) {
       std::error_code ec;
       for (const std::string& n : names)
         if (fs::exists(root / "plots" / (n + ".png"), ec)) plotted.push_back(n);

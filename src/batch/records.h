@@ -51,10 +51,31 @@ using Outcomes = std::vector<std::vector<std::optional<PointOutcome>>>;
 // Writes root/<name>/index.csv (files with a sweep) with the done points, in point order.
 void write_indexes(const std::filesystem::path& root, const std::vector<FileRecord>& files,
                    const Outcomes& outcomes, const std::vector<bool>& which);
+// scripts/plot_batch.py ROOT NAME... started early (before the points run), so that its
+// matplotlib import, most of its time, overlaps them: it plots when finish(true) tells it to
+// and exits without plotting otherwise (finish(false), or the destructor).
+class PlotProcess {
+ public:
+  PlotProcess(const std::filesystem::path& root, const std::vector<std::string>& names);
+  ~PlotProcess();
+  PlotProcess(const PlotProcess&) = delete;
+  PlotProcess& operator=(const PlotProcess&) = delete;
+  // True when it plotted; else `why` says why not. Only the first call does anything.
+  bool finish(bool plot, std::string* why);
+
+ private:
+  int pid_ = -1, to_child_ = -1;
+  std::string why_;  // why it could not be started
+};
+// The files of the batch with a sweep: the ones plotted.
+std::vector<std::string> swept_file_names(const std::vector<FileRecord>& files);
+
 // Writes root/report.md; with `plots`, first root/plots/<name>.png via scripts/plot_batch.py
-// when /usr/bin/python3 with matplotlib is available (a note in the report otherwise).
+// (`plotter` when the batch started it, else started here) when /usr/bin/python3 with
+// matplotlib is available (a note in the report otherwise).
 void write_report(const std::filesystem::path& root, const std::vector<FileRecord>& files,
-                  const Outcomes& outcomes, bool plots, bool complete);
+                  const Outcomes& outcomes, bool plots, bool complete,
+                  PlotProcess* plotter = nullptr);
 
 // Renames the complete folder `tmp` to `final_dir`. An existing `final_dir` is first renamed
 // aside (to its `.old-` sibling, removed afterwards), never deleted in place: a kill at any
