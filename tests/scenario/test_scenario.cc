@@ -213,6 +213,19 @@ TEST(ScenarioSimAxes, DefaultsFollowTheDofAndErrorsPointAtTheValue) {
   EXPECT_EQ(one(yaml).sim.axes, (V{"y", "rx"}));
 }
 
+TEST(ScenarioVideo, ForceScaleIsPositiveAndWrittenOnlyWhenGiven) {
+  const LoadedScenario given = text("video: {force_scale: 25}\n");
+  EXPECT_EQ(given.points.at(0).scenario.video.force_scale, 25.0);
+  const std::string& yaml = given.points.at(0).resolved_yaml;
+  EXPECT_NE(yaml.find("  force_scale: 25\n"), std::string::npos) << yaml;
+  EXPECT_EQ(one(yaml).video.force_scale, 25.0);
+  const LoadedScenario absent = text("name: d\n");
+  EXPECT_EQ(absent.points.at(0).scenario.video.force_scale, 0.0);  // from the run
+  EXPECT_EQ(absent.points.at(0).resolved_yaml.find("force_scale"), std::string::npos);
+  EXPECT_ERROR(text("video: {force_scale: 0}\n"), "t.yaml:1:22: error: ", "video.force_scale");
+  EXPECT_ERROR(text("video: {force_scale: -3}\n"), "t.yaml:1:22: error: ", "video.force_scale");
+}
+
 TEST(ScenarioBad, SweepTooLarge) {
   std::string s = "sweep:\n";
   for (const char* k : {"video.fps", "sim.sensor.bias", "human.delay", "human.lag",
