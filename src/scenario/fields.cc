@@ -344,6 +344,9 @@ void visit_video(FieldVisitor& v, VideoSpec& s) {
             "`free`"});
   v.choice("backend", s.backend, {"osmesa", "egl"}, {});
   v.choice("quality", s.quality, {"default", "fast", "high"}, {});
+  v.optional_number("force_scale", s.force_scale, Range::positive,
+                    {"N/m", "force arrows: N per metre of arrow, one scale for the whole video",
+                     "from the run's nominal peak at t = 0"});
 }
 
 void check_name(const CheckContext& k, const Scenario& s) {

@@ -5,6 +5,7 @@
 // human_models/human_spec.h, sim/sim_spec.h); the scenario only composes them, so the
 // dependencies run one way: scenario -> controllers, human_models, sim, never back.
 #pragma once
+#include <optional>
 #include <string>
 
 #include "controllers/controller_spec.h"
@@ -22,6 +23,7 @@ struct VideoSpec {
   std::string camera = "side";
   std::string backend = "osmesa";  // osmesa | egl
   std::string quality = "default";
+  std::optional<double> force_scale;  // N per metre of force arrow; none: from the run's peak
 };
 
 // The sim room's part (plant, task, sim, metrics; dof(), output_dt()) comes from SimSetup.

@@ -13,6 +13,7 @@
 #include "render/gl_context.h"
 #include "render/mp4_encoder.h"
 #include "render/progress_bar.h"
+#include "render/strip_chart.h"
 #include "render/video_recorder.h"
 
 // Mesa's OSMesa keeps a few small per-thread allocations (from OSMesaMakeCurrent) until exit;
@@ -46,6 +47,9 @@ fs::path temp_dir() {
   return d;
 }
 
+// The cart scene with a yellow beacon on a post (its highest object): shows frames are upright.
+const fs::path kBeaconScene = fs::path(PHRISIM_TEST_DATA_DIR) / "render" / "cart_with_beacon.xml";
+
 // 1-DOF paper plant, references 1 and 0.5 m, 1 s.
 Scenario cart_scenario(double duration = 1.0) {
   Scenario sc;
@@ -67,6 +71,8 @@ VideoSpec small_spec() {
   v.height = 180;
   v.fps = 30;
   v.camera = "side";
+  // Arrows under 1 cm, so not drawn, unless a test wants them.
+  v.force_scale = 1e6;
   return v;
 }
 
@@ -85,7 +91,8 @@ Sample cart_sample(double t, double x, double force) {
 void record_cart(const fs::path& out, double travel, const VideoSpec& spec = small_spec(),
                  const fs::path& snapshot = {}, double snapshot_t = 0) {
   const Scenario sc = cart_scenario();
-  VideoRecorder rec(spec, sc, out, (Vec(2) << 0.75, 0.0).finished(), RecorderOptions{{}, 0});
+  VideoRecorder rec(spec, sc, out, (Vec(2) << 0.75, 0.0).finished(),
+                    RecorderOptions{kBeaconScene, 0});
   if (!snapshot.empty()) rec.set_snapshot(snapshot_t, snapshot);
   for (double t : VideoRecorder::frame_times(sc.sim.duration, spec.fps)) {
     rec.add_frame(cart_sample(t, travel * t / sc.sim.duration, 20.0 * (1.0 - t)));
@@ -107,6 +114,26 @@ std::pair<double, int> beacon_rows(const RgbImage& img) {
     }
   }
   return {count ? rows / count : -1, count};
+}
+
+// Whether pixel (x, y) lies in the strip chart's panel of a frame of this size.
+bool in_chart(const RgbImage& img, int x, int y) {
+  const StripChart c(img.width, img.height, 1.0, 1.0);
+  return x >= c.x() && x < c.x() + c.w() && y >= c.y() && y < c.y() + c.h();
+}
+
+// Mean absolute difference per channel of two frames outside the strip chart.
+double mean_abs_diff_outside_chart(const RgbImage& a, const RgbImage& b) {
+  double sum = 0;
+  long n = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) {
+      if (in_chart(a, x, y)) continue;
+      const uint8_t *p = a.px(x, y), *q = b.px(x, y);
+      for (int c = 0; c < 3; ++c) sum += std::abs(p[c] - q[c]);
+      n += 3;
+    }
+  return n ? sum / n : 0.0;
 }
 
 TEST(FrameTimes, CountIsDurationTimesFpsAndAllInsideTheRun) {
@@ -199,9 +226,10 @@ TEST_F(CartVideo, FramesChangeAsTheCartMovesAndLessWhenItStands) {
   record_cart(still, 0.0);
   const DecodedVideo s = decode_file(still);
   ASSERT_EQ(s.frames.size(), video_->frames.size());
-  const double moving = mean_abs_diff(video_->frames.front(), video_->frames.back());
-  const double standing = mean_abs_diff(s.frames.front(), s.frames.back());
-  // Standing still, only the overlays (text, arrows) change.
+  // Outside the strip chart (which fills in as the run goes on, moving or not).
+  const double moving = mean_abs_diff_outside_chart(video_->frames.front(), video_->frames.back());
+  const double standing = mean_abs_diff_outside_chart(s.frames.front(), s.frames.back());
+  // Standing still, only the overlays (text; arrows are off in small_spec) change.
   EXPECT_GT(moving, 2.0);
   EXPECT_GT(moving, 3.0 * standing);
   // And the moving cart changes the picture step by step, not only at the end.
@@ -229,12 +257,14 @@ TEST_F(CartVideo, SnapshotPngDecodesAndIsTheFrameAtItsTime) {
   EXPECT_LT(best_diff, 4.0);
 }
 
-// Mean column of the human's reference marker (red sphere, 0.92 0.22 0.18) and its pixel count.
+// Mean column of the human's reference marker (red sphere, 0.92 0.22 0.18) and its pixel count
+// (outside the strip chart, whose u_h line is red too).
 std::pair<double, int> red_marker_columns(const RgbImage& img) {
   double cols = 0;
   int count = 0;
   for (int y = 0; y < img.height; ++y)
     for (int x = 0; x < img.width; ++x) {
+      if (in_chart(img, x, y)) continue;
       const uint8_t* p = img.px(x, y);
       if (p[0] > 170 && p[1] < 90 && p[2] < 90) cols += x, ++count;
     }
@@ -268,6 +298,118 @@ TEST(VideoRecorder, HumanMarkerFollowsTheTargetInForce) {
   // The side camera looks along -y at the rail: +x is to the right of the picture.
   EXPECT_GT(col0 - col1, 20.0) << col0 << " " << col1;
   fs::remove_all(out.parent_path());
+}
+
+// Pixels of `img` within `tol` per channel of colour c, inside (or outside) the strip chart.
+int pixels_near(const RgbImage& img, Rgb c, int tol, bool inside_chart) {
+  int n = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      if (in_chart(img, x, y) != inside_chart) continue;
+      const uint8_t* p = img.px(x, y);
+      if (std::abs(p[0] - c.r) <= tol && std::abs(p[1] - c.g) <= tol && std::abs(p[2] - c.b) <= tol)
+        ++n;
+    }
+  return n;
+}
+
+// Pixels outside the strip chart where `a` differs from `b` by more than 60 in a channel and
+// `a` is red-dominant (red) or blue-dominant (blue).
+std::pair<int, int> red_and_blue_differences(const RgbImage& a, const RgbImage& b) {
+  int red = 0, blue = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) {
+      if (in_chart(a, x, y)) continue;
+      const uint8_t *p = a.px(x, y), *q = b.px(x, y);
+      const int d = std::max({std::abs(p[0] - q[0]), std::abs(p[1] - q[1]), std::abs(p[2] - q[2])});
+      if (d <= 60) continue;
+      red += p[0] > p[1] + 50 && p[0] > p[2] + 50;
+      blue += p[2] > p[0] + 50 && p[2] > p[1] + 20;
+    }
+  return {red, blue};
+}
+
+TEST(StripChart, PositiveEffortsAreDrawnHighNegativeLowInsideThePanel) {
+  // The first half of the run u_h = +range, u_r = -range: the red line on the panel's top
+  // rows, the blue one on its bottom rows; the second half nothing is drawn yet.
+  const int W = 200, H = 100;
+  std::vector<uint8_t> rgb(W * H * 3, 0);
+  StripChart chart(W, H, 2.0, 10.0);
+  chart.add(0.0, 10.0, -10.0, 0.5);
+  chart.add(1.0, 10.0, -10.0, 0.5);
+  chart.draw(rgb.data());
+  auto rows_of = [&](Rgb c, int& lo, int& hi, int& right) {
+    lo = H, hi = -1, right = -1;
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) {
+        const uint8_t* p = &rgb[(y * W + x) * 3];
+        if (p[0] == c.r && p[1] == c.g && p[2] == c.b)
+          lo = std::min(lo, y), hi = std::max(hi, y), right = std::max(right, x);
+      }
+  };
+  int lo, hi, right;
+  rows_of(StripChart::kHuman, lo, hi, right);
+  ASSERT_GE(hi, 0) << "no u_h line";
+  EXPECT_LE(lo, chart.y() + 4);
+  EXPECT_LE(hi, chart.y() + 5);
+  EXPECT_NEAR(right, chart.x() + chart.w() / 2, 3);  // half the run: half the panel
+  rows_of(StripChart::kRobot, lo, hi, right);
+  ASSERT_GE(hi, 0) << "no u_r line";
+  EXPECT_GE(lo, chart.y() + chart.h() - 6);
+  EXPECT_LT(hi, chart.y() + chart.h());
+  rows_of(StripChart::kAlpha, lo, hi, right);
+  EXPECT_EQ(hi, -1) << "alpha did not change: not drawn";
+  EXPECT_FALSE(chart.alpha_shown());
+}
+
+TEST(VideoRecorder, FramesShowTheStripChartAndArrowsOnTheStatedScale) {
+  // Decoded frames: the chart's u_h and u_r lines are in the panel; with video.force_scale
+  // 20 N/m the 20 N force is a 1 m arrow, with 1e6 N/m arrows are under 1 cm and not drawn.
+  const fs::path dir = temp_dir();
+  VideoSpec spec = small_spec();
+  spec.width = 320;
+  spec.height = 240;
+  spec.force_scale = 20;
+  record_cart(dir / "long_arrows.mp4", 0.3, spec);
+  spec.force_scale = 1e6;
+  record_cart(dir / "no_arrows.mp4", 0.3, spec);
+  const DecodedVideo with = decode_file(dir / "long_arrows.mp4");
+  const DecodedVideo without = decode_file(dir / "no_arrows.mp4");
+  ASSERT_EQ(with.frames.size(), 30u);
+  ASSERT_EQ(without.frames.size(), 30u);
+  const RgbImage& a = with.frames[15];
+  EXPECT_GT(pixels_near(a, StripChart::kHuman, 50, true), 40) << "u_h line missing";
+  EXPECT_GT(pixels_near(a, StripChart::kRobot, 50, true), 40) << "u_r line missing";
+  EXPECT_GT(pixels_near(a, StripChart::kPanel, 12, true), 2000) << "chart panel missing";
+  // The only difference between the two videos is the arrows: a red one (human, 10 N = 0.5 m)
+  // and a blue one (robot, 5 N = 0.25 m).
+  const auto [red, blue] = red_and_blue_differences(a, without.frames[15]);
+  EXPECT_GT(red, 150) << "no red arrow";
+  EXPECT_GT(blue, 80) << "no blue arrow";
+  fs::remove_all(dir);
+}
+
+TEST(VideoRecorder, AlphaIsChartedOnlyWhenItChanges) {
+  const fs::path dir = temp_dir();
+  const Scenario sc = cart_scenario();
+  const VideoSpec spec = small_spec();
+  for (bool ramp : {false, true}) {
+    const fs::path out = dir / (ramp ? "ramp.mp4" : "fixed.mp4");
+    VideoRecorder rec(spec, sc, out, {}, RecorderOptions{{}, 0});
+    for (double t : VideoRecorder::frame_times(sc.sim.duration, spec.fps)) {
+      Sample s = cart_sample(t, 0.2 * t, 5.0);
+      s.alpha = ramp ? 0.2 + 0.6 * t : 0.5;
+      rec.add_frame(s);
+    }
+    rec.finish();
+    const DecodedVideo v = decode_file(out);
+    const int green = pixels_near(v.frames.back(), StripChart::kAlpha, 45, true);
+    if (ramp)
+      EXPECT_GT(green, 20);
+    else
+      EXPECT_LT(green, 5);
+  }
+  fs::remove_all(dir);
 }
 
 // The fallback codec writes a file of the same shape (frames, rate, duration, size).

@@ -208,9 +208,22 @@ TEST(ScenarioSimAxes, DefaultsFollowTheDofAndErrorsPointAtTheValue) {
                "t.yaml:1:22: error: ", "sim.axes [x] contradicts sim.axis: y");
   // The resolved YAML reproduces the axes.
   const LoadedScenario l = text("plant: {dof: 2}\nsim: {axes: [y, rx]}\n");
-  const std::string& yaml = l.points.at(0).resolved_yaml();
+  const std::string yaml = l.points.at(0).resolved_yaml();
   EXPECT_NE(yaml.find("axes: [y, rx]"), std::string::npos) << yaml;
   EXPECT_EQ(one(yaml).sim.axes, (V{"y", "rx"}));
+}
+
+TEST(ScenarioVideo, ForceScaleIsPositiveAndWrittenOnlyWhenGiven) {
+  const LoadedScenario given = text("video: {force_scale: 25}\n");
+  EXPECT_EQ(given.points.at(0).scenario.video.force_scale, 25.0);
+  const std::string yaml = given.points.at(0).resolved_yaml();
+  EXPECT_NE(yaml.find("  force_scale: 25\n"), std::string::npos) << yaml;
+  EXPECT_EQ(one(yaml).video.force_scale, 25.0);
+  const LoadedScenario absent = text("name: d\n");
+  EXPECT_FALSE(absent.points.at(0).scenario.video.force_scale);  // from the run
+  EXPECT_EQ(absent.points.at(0).resolved_yaml().find("force_scale"), std::string::npos);
+  EXPECT_ERROR(text("video: {force_scale: 0}\n"), "t.yaml:1:22: error: ", "video.force_scale");
+  EXPECT_ERROR(text("video: {force_scale: -3}\n"), "t.yaml:1:22: error: ", "video.force_scale");
 }
 
 TEST(ScenarioBad, SweepTooLarge) {
