@@ -73,3 +73,5 @@ endif()
 
 install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/phrisim/models)
 install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/phrisim/scenarios)
+# Data the scenarios read (the committed IOC fit): scenarios/ holds scenarios only.
+install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/phrisim/data)

@@ -1,6 +1,6 @@
 # Step 1 of the IOC experiment (issue 4, docs/experiment.md): a recording of the ideal human
 # with white effort noise (1 N, about 5 % of its 20 N peak) playing CGT at alpha 0.5 on the
-# MuJoCo UR5. `phrisim ioc` turns its trajectory.csv into experiment_ioc_fit.yaml.
+# MuJoCo UR5. `phrisim ioc` turns its trajectory.csv into data/ur5/experiment_ioc_fit.yaml.
 name: ur5_experiment_ioc_record
 description: "UR5, CGT alpha 0.5, ideal human + 1 N white noise: the IOC recording"
 plant:

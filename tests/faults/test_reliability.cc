@@ -231,7 +231,7 @@ TEST_F(Reliability, ARerunLeavesExactlyItsOwnPointFolders) {
 
 TEST_F(Reliability, ResumeRedoesAPointWhoseFitFileChanged) {
   const fs::path src =
-      fs::path(PHRISIM_SOURCE_DIR) / "scenarios" / "ur5" / "experiment_ioc_fit.yaml";
+      fs::path(PHRISIM_SOURCE_DIR) / "data" / "ur5" / "experiment_ioc_fit.yaml";
   if (!fs::exists(src)) GTEST_SKIP() << "no shipped fit file at " << src;
   const fs::path fit = dir_ / "fit.yaml";
   fs::copy_file(src, fit);
