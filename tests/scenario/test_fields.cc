@@ -67,7 +67,7 @@ TEST(ScenarioFields, EveryLeafIsWrittenAndReadBack) {
       "controller: {alpha: 0.4, arbitration: {gain: 0.03}}\n"
       "human: {belief: {type: lqr, alpha: 0.3}}\n";
   const LoadedScenario l = load_scenario_text(text, "every_leaf.yaml");
-  const std::string& y = l.points.at(0).resolved_yaml;
+  const std::string& y = l.points.at(0).resolved_yaml();
   const scenario_detail::YNode tree = scenario_detail::parse_yaml(y, "resolved", true);
   size_t leaves = 0;
   std::function<void(const KeySpec&, const scenario_detail::YNode&, const std::string&)> walk =
@@ -88,7 +88,7 @@ TEST(ScenarioFields, EveryLeafIsWrittenAndReadBack) {
   EXPECT_NE(y.find("belief: {type: lqr, alpha: 0.3}"), std::string::npos) << y;
   EXPECT_NE(y.find("ref_h_schedule: [[1, [2, 0]]]"), std::string::npos) << y;
   const LoadedScenario again = load_scenario_text(y, "again.yaml");
-  EXPECT_EQ(again.points.at(0).resolved_yaml, y);
+  EXPECT_EQ(again.points.at(0).resolved_yaml(), y);
 }
 
 }  // namespace
