@@ -7,37 +7,12 @@
 #include <string>
 
 #include "common/error.h"
+#include "common/gaussian.h"
 #include "common/numfmt.h"
 
 namespace phrisim {
 
 namespace {
-
-// Standard normal draws from a 64-bit Mersenne Twister by Box-Muller (portable: the bits of
-// the uniforms do not depend on the standard library's distributions).
-class Gaussian {
- public:
-  explicit Gaussian(uint64_t seed) : rng_(seed) {}
-  double operator()() {
-    if (have_spare_) {
-      have_spare_ = false;
-      return spare_;
-    }
-    constexpr double k2pow53 = 1.0 / 9007199254740992.0;
-    const double u1 = (static_cast<double>(rng_() >> 11) + 1.0) * k2pow53;  // (0, 1]
-    const double u2 = static_cast<double>(rng_() >> 11) * k2pow53;          // [0, 1)
-    const double r = std::sqrt(-2.0 * std::log(u1));
-    const double a = 2.0 * std::numbers::pi * u2;
-    spare_ = r * std::sin(a);
-    have_spare_ = true;
-    return r * std::cos(a);
-  }
-
- private:
-  std::mt19937_64 rng_;
-  double spare_ = 0;
-  bool have_spare_ = false;
-};
 
 void check_spec(const HumanSpec& s, double dt) {
   auto bad = [](const std::string& what) { throw InputError("human: error: " + what); };

@@ -99,7 +99,7 @@ MujocoEngine::MujocoEngine(std::shared_ptr<const MujocoScene> scene, const SimSe
       admittance_(sc.plant.M, sc.plant.D, sc.plant.K, sc.sim.dt),
       h_(sc.sim.dt),
       sensor_(sc.sim.sensor),
-      rng_(sc.sim.sensor.seed) {
+      noise_(sc.sim.sensor.seed) {
   if (!scene_) throw RunError("mujoco engine: no scene");
   install_mujoco_handlers();
   ScopedMujocoMessages route(messages_);
@@ -285,7 +285,7 @@ void MujocoEngine::read_force() {
     const auto k = static_cast<size_t>(i);
     const double raw = axes_[k].dot(rotation_[k] ? t_human : f_human);
     double f = raw + sensor_.bias;
-    if (sensor_.noise_std > 0) f += sensor_.noise_std * noise_(rng_);
+    if (sensor_.noise_std > 0) f += sensor_.noise_std * noise_();
     if (sensor_.filter_tau > 0) {
       filtered_(i) += filter_gain_ * (f - filtered_(i));  // starts at rest, like the sensor
       f = filtered_(i);

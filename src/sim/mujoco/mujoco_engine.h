@@ -25,12 +25,12 @@
 #pragma once
 #include <array>
 #include <memory>
-#include <random>
 #include <string>
 #include <vector>
 
 #include <Eigen/Dense>
 
+#include "common/gaussian.h"
 #include "sim/admittance.h"
 #include "sim/engine.h"
 #include "sim/mujoco/mujoco_messages.h"
@@ -122,8 +122,7 @@ class MujocoEngine : public Engine {
 
   // The measured force (base frame) and its imperfections.
   SensorSpec sensor_;
-  std::mt19937_64 rng_;
-  std::normal_distribution<double> noise_{0.0, 1.0};
+  Gaussian noise_;          // portable: the same seed gives the same run on every platform
   double filter_gain_ = 1;  // 1 - exp(-dt / tau), or 1 without a filter
   Vec filtered_ = Vec::Zero(1);
   Eigen::Vector3d f_world_ = Eigen::Vector3d::Zero(), t_world_ = Eigen::Vector3d::Zero();
