@@ -1,5 +1,6 @@
 # End-to-end tests of the phrisim binary: exit codes, messages, files, determinism.
 phrisim_test(test_cli test_cli.cc)
+target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli PRIVATE PHRISIM_BIN="$<TARGET_FILE:phrisim>")
 add_dependencies(test_cli phrisim)
 

@@ -1,7 +1,9 @@
 // The phrisim binary as users and scripts see it: exit codes, error messages, output files.
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <array>
 #include <cstdio>
@@ -181,11 +183,25 @@ TEST_F(Cli, GainsJsonIsTheControllerObject) {
   const fs::path sc = write("small.yaml", kSmall);
   const Result r = run("gains '" + sc.string() + "' --json");
   ASSERT_EQ(r.code, 0) << r.err;
-  for (const char* key : {"\"type\"", "\"alpha\"", "\"K_h\"", "\"K_r\"", "\"z_ref\"",
-                          "\"eig_closed_loop\"", "\"residual\""})
-    EXPECT_NE(r.out.find(key), std::string::npos) << key;
-  // Paper parameters, alpha 0.5, symmetric weights: z_ref position is the midpoint 0.75.
-  EXPECT_NE(r.out.find("0.75"), std::string::npos) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("type"), "cgt");
+  EXPECT_EQ(j.at("alpha").get<double>(), 0.5);
+  // 1 DOF: gains 1 x 2, z_ref of 2, two closed-loop eigenvalues [re, im].
+  ASSERT_EQ(j.at("K_h").size(), 1u);
+  ASSERT_EQ(j.at("K_h")[0].size(), 2u);
+  ASSERT_EQ(j.at("K_r").size(), 1u);
+  ASSERT_EQ(j.at("K_r")[0].size(), 2u);
+  ASSERT_EQ(j.at("z_ref").size(), 2u);
+  ASSERT_EQ(j.at("eig_closed_loop").size(), 2u);
+  // The paper's symmetric weights at alpha 0.5: both players get the same gain, and the shared
+  // reference is the midpoint of ref_h = 1 and ref_r = 0.5, at rest.
+  for (int c = 0; c < 2; ++c)
+    EXPECT_NEAR(j["K_h"][0][c].get<double>(), j["K_r"][0][c].get<double>(),
+                1e-9 * std::abs(j["K_h"][0][c].get<double>()));
+  EXPECT_NEAR(j["z_ref"][0].get<double>(), 0.75, 1e-12);
+  EXPECT_EQ(j["z_ref"][1].get<double>(), 0.0);
+  for (const auto& e : j["eig_closed_loop"]) EXPECT_LT(e.at(0).get<double>(), 0) << e;  // stable
+  EXPECT_LT(j.at("residual").get<double>(), 1e-10);
 }
 
 }  // namespace
