@@ -436,7 +436,7 @@ TEST(VideoRecorder, UnfinishedRecordingLeavesNoFile) {
 
 TEST(VideoRecorder, Ur5SceneFilmsTheArmMoving) {
   const fs::path scene = fs::path(PHRISIM_SOURCE_DIR) / "models" / "ur5" / "scene.xml";
-  if (!fs::exists(scene)) GTEST_SKIP() << "models/ur5/scene.xml not there yet";
+  ASSERT_TRUE(fs::exists(scene)) << scene << " is part of the tree";
   const fs::path dir = temp_dir();
   Scenario sc = cart_scenario(0.5);
   sc.sim.engine = "mujoco";
