@@ -21,6 +21,7 @@
 #include "common/error.h"
 #include "common/numfmt.h"
 #include "common/suggest.h"
+#include "human_models/ioc.h"
 #include "runner/from_scenario.h"
 #include "runner/runner.h"
 #include "runner/stop_signals.h"
@@ -36,9 +37,23 @@ constexpr int kExitBadInput = 2;
 
 bool progress_wanted() { return ::isatty(2) && std::getenv("CI") == nullptr; }
 
+// Warns (stderr) once per fit file whose gain the data did not identify.
+void warn_unidentified_fits(const LoadedScenario& sc) {
+  std::set<std::string> seen;
+  for (const ScenarioPoint& p : sc.points) {
+    const std::string& fit = p.scenario.human.fit;
+    if (fit.empty() || !seen.insert(fit).second) continue;
+    const std::string why = identifiability_problem(read_ioc_fit(fit));
+    if (!why.empty())
+      std::fprintf(stderr, "%s: warning: human.fit %s: the gain is not identified: %s\n",
+                   sc.path.c_str(), fit.c_str(), why.c_str());
+  }
+}
+
 int cmd_run(const std::string& file, const std::string& out, const std::vector<std::string>& sets,
             bool video) {
   const LoadedScenario sc = load_scenario(file, sets);
+  warn_unidentified_fits(sc);
   const fs::path dir = out.empty() ? fs::path("results") / sc.name : fs::path(out);
   RunOptions opt;
   opt.video = video;
@@ -75,6 +90,7 @@ int cmd_batch(const std::vector<std::string>& files, const std::string& out, int
   // Validate every file first so a bad one fails before anything runs.
   std::vector<LoadedScenario> loaded;
   for (const auto& f : files) loaded.push_back(load_scenario(f));
+  for (const LoadedScenario& l : loaded) warn_unidentified_fits(l);
   const BatchResult r = run_batch(loaded, opt);
   constexpr size_t kShownFailures = 20;
   for (size_t i = 0; i < std::min(r.failures.size(), kShownFailures); ++i)
@@ -170,10 +186,7 @@ int cmd_validate(const std::vector<std::string>& files) {
     try {
       const LoadedScenario sc = load_scenario(f);
       // The files a scenario reads are part of it: an IOC fit that would not load at `run`.
-      std::set<std::string> fits;
-      for (const ScenarioPoint& p : sc.points)
-        if (!p.scenario.human.fit.empty() && fits.insert(p.scenario.human.fit).second)
-          (void)read_ioc_fit(p.scenario.human.fit);
+      warn_unidentified_fits(sc);  // reads (and so checks) every fit file it names
       std::printf("%s: ok (%zu point%s)\n", f.c_str(), sc.points.size(),
                   sc.points.size() == 1 ? "" : "s");
     } catch (const InputError& e) {
@@ -187,12 +200,19 @@ int cmd_validate(const std::vector<std::string>& files) {
   return bad ? kExitBadInput : 0;
 }
 
-int cmd_ioc(const std::string& csv, const std::string& scenario, const std::string& out) {
+int cmd_ioc(const std::string& csv, const std::string& scenario, const std::string& out,
+            bool strict) {
   const LoadedScenario sc = load_scenario(scenario);
   if (sc.points.size() != 1)
     throw InputError(scenario + ": error: the IOC scenario must not have a sweep (it has " +
                      std::to_string(sc.points.size()) + " points)");
   const IocFit fit = fit_ioc_from_csv(csv, sc.points[0].scenario);
+  if (const std::string why = identifiability_problem(fit); !why.empty()) {
+    if (strict) throw RunError(csv + ": the gain is not identified (--strict): " + why);
+    std::fprintf(stderr,
+                 "%s: warning: the gain is not identified: %s (identifiable: false in the fit)\n",
+                 csv.c_str(), why.c_str());
+  }
   const std::string text = ioc_fit_to_yaml(fit);
   if (out.empty()) {
     std::fputs(text.c_str(), stdout);
@@ -339,6 +359,8 @@ int dispatch(int argc, char** argv) {
   ioc->add_option("--scenario", scenario_for_ioc, "scenario: plant, game, robot weights")
       ->required();
   ioc->add_option("-o,--output", out, "fit file (default: standard output)");
+  bool strict = false;
+  ioc->add_flag("--strict", strict, "a gain the data do not identify is an error (exit 1)");
 
   std::optional<double> snapshot_t;
   std::string snapshot_png;
@@ -372,7 +394,7 @@ int dispatch(int argc, char** argv) {
   if (regress->parsed()) return cmd_regress(files, golden, update, jobs, keep);
   if (gains->parsed()) return cmd_gains(file, sets, as_json);
   if (validate->parsed()) return cmd_validate(files);
-  if (ioc->parsed()) return cmd_ioc(file, scenario_for_ioc, out);
+  if (ioc->parsed()) return cmd_ioc(file, scenario_for_ioc, out, strict);
   if (render->parsed()) return cmd_render(file, out, sets, snapshot_t, snapshot_png);
   if (model_export->parsed()) return cmd_model_export(model_out);
   return kExitBadInput;

@@ -411,4 +411,17 @@ IocFit fit_ioc(const IocData& data, const Game& game, ControllerType type, doubl
   return fit;
 }
 
+std::string identifiability_problem(const IocFit& fit) {
+  constexpr double kMaxGainError = 0.05, kMaxCondition = 1e6;
+  std::string why;
+  if (!(fit.reproduced_gain_error <= kMaxGainError) && fit.reproduced_gain_error != -1)
+    why = "the fitted weights reproduce the gain only to " +
+          fmt_short(100 * fit.reproduced_gain_error) + " % (expected at most 5 %)";
+  if (!(fit.condition <= kMaxCondition))
+    why += std::string(why.empty() ? "" : "; ") + "the regression's condition number is " +
+           fmt_short(fit.condition) +
+           " (expected at most 1e6: the data cannot tell every gain apart)";
+  return why;
+}
+
 }  // namespace phrisim

@@ -105,6 +105,12 @@ WeightFit fit_weights(const Game& game, ControllerType type, double alpha, const
 // The whole fit. Throws InputError (bad or too-short data) or RunError (no admissible weights).
 IocFit fit_ioc(const IocData& data, const Game& game, ControllerType type, double alpha,
                const IocOptions& opt = {});
+// Why the fitted gain is not identified by the data, or "" when it is: the weights do not
+// reproduce the gain (reproduced_gain_error above 5 %, or not finite), or the regression is
+// ill-conditioned (condition above 1e6: the data cannot tell some gains apart, e.g. the
+// off-diagonal ones of a run that moved along one axis).
+std::string identifiability_problem(const IocFit& fit);
+
 // The CSV reader is io/ioc_csv.h; the fit file (write and read) scenario/ioc_fit_file.h; the
 // fit of a whole scenario runner/from_scenario.h (fit_ioc_from_csv).
 

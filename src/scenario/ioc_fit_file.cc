@@ -65,6 +65,7 @@ std::string ioc_fit_to_yaml(const IocFit& f) {
   }
   o << "  condition: " << yaml_number(f.condition) << "\n";
   o << "  reproduced_gain_error: " << yaml_number(f.reproduced_gain_error) << "\n";
+  o << "  identifiable: " << (identifiability_problem(f).empty() ? "true" : "false") << "\n";
   return o.str();
 }
 
@@ -265,6 +266,9 @@ void read_ioc_key(const std::string& file, const std::string& k, const YAML::Nod
     fit.K_r = matrix_of(file, v, "ioc.robot_gain", 0);
   } else if (k == "robot_gain_source") {
     fit.K_r_source = v.IsScalar() ? v.Scalar() : "";
+  } else if (k == "identifiable") {  // derived from the diagnostics: recomputed, never trusted
+    if (!v.IsScalar() || (v.Scalar() != "true" && v.Scalar() != "false"))
+      throw InputError(loc_of(file, v), "ioc.identifiable must be true or false");
   } else {
     throw InputError(
         loc_of(file, v),

@@ -120,6 +120,8 @@ def tree(root):
     out = {}
     for d, _, files in os.walk(root):
         for f in files:
+            if f.startswith(".phrisim"):  # locks and folder claims: bookkeeping, not results
+                continue
             p = os.path.join(d, f)
             data = open(p, "rb").read()
             if f == "summary.json":

@@ -84,6 +84,8 @@ std::map<std::string, std::string> tree(const fs::path& root) {
   std::map<std::string, std::string> out;
   for (const auto& e : fs::recursive_directory_iterator(root)) {
     if (!e.is_regular_file()) continue;
+    // phrisim's own bookkeeping (locks, which file made a folder) is not a result.
+    if (e.path().filename().string().rfind(".phrisim", 0) == 0) continue;
     std::string data = read(e.path());
     if (e.path().filename() == "summary.json") {
       json j = json::parse(data);
@@ -305,7 +307,7 @@ sweep:
   EXPECT_NE(index.find("weights.Rh=1e-300\",\"cgt\",\"1e-300\",failed"), std::string::npos)
       << index;
   EXPECT_EQ(rc, 1) << read(log("fail"));
-  EXPECT_NE(read(log("fail")).find("batch: failed: fail/"), std::string::npos);
+  EXPECT_NE(read(log("fail")).find("batch: error: point failed: fail/"), std::string::npos);
   EXPECT_NE(read(out / "report.md").find("**failed**"), std::string::npos);
   expect_nothing_half_done(out);
 }

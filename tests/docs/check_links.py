@@ -26,6 +26,10 @@ def check_document(doc, source, problems):
     text = open(doc, encoding="utf-8").read()
     for n, line in enumerate(text.split("\n"), 1):
         for m in NOT_SHIPPED.finditer(line):
+            # docs/architecture.md is the repository's own; a bare name that a docs/ file
+            # carries is that file, not the design note of the same name.
+            if m.group(0) != "/work/" and os.path.exists(os.path.join(source, "docs", m.group(0))):
+                continue
             problems.append(f"{rel}:{n}: refers to {m.group(0)}, which is not in the repository")
         for m in LINK.finditer(line):
             target = m.group(1)

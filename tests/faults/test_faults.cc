@@ -347,7 +347,8 @@ TEST_F(Signals, SigintDuringASweepKeepsFinishedPointsAndStartsNoOther) {
   const fs::path out = dir_ / "out";
   const pid_t pid =
       spawn({PHRISIM_BIN, "run", sc.string(), "-o", out.string()}, {}, dir_ / "stderr.txt");
-  if (!wait_until_running(out / "sim.duration=2000")) {
+  // A sweep point runs in its temporary folder and is renamed into place when written.
+  if (!wait_until_running(out / ".tmp-sim.duration=2000")) {
     ::kill(pid, SIGKILL);
     ::waitpid(pid, nullptr, 0);
     FAIL() << "the second point did not start";

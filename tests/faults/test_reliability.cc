@@ -230,8 +230,7 @@ TEST_F(Reliability, ARerunLeavesExactlyItsOwnPointFolders) {
 // --- Resume that notices every change ---------------------------------------------------------
 
 TEST_F(Reliability, ResumeRedoesAPointWhoseFitFileChanged) {
-  const fs::path src =
-      fs::path(PHRISIM_SOURCE_DIR) / "data" / "ur5" / "experiment_ioc_fit.yaml";
+  const fs::path src = fs::path(PHRISIM_SOURCE_DIR) / "data" / "ur5" / "experiment_ioc_fit.yaml";
   if (!fs::exists(src)) GTEST_SKIP() << "no shipped fit file at " << src;
   const fs::path fit = dir_ / "fit.yaml";
   fs::copy_file(src, fit);

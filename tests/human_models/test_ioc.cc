@@ -592,3 +592,20 @@ TEST(IocFitFile, ErrorsPointAtFileLineColumn) {
 
 }  // namespace
 }  // namespace phrisim
+
+// The identifiability verdict of `phrisim ioc` (fit file `identifiable`): a fit whose weights
+// reproduce its gain and whose regression is well conditioned is identified; one that fails
+// either test is not, with the reason.
+TEST(IocIdentifiable, VerdictFollowsTheDiagnostics) {
+  phrisim::IocFit fit;
+  fit.reproduced_gain_error = 0.002;
+  fit.condition = 3.4;  // the shipped UR5 fit's figures
+  EXPECT_EQ(phrisim::identifiability_problem(fit), "");
+  fit.reproduced_gain_error = 0.3;
+  EXPECT_NE(phrisim::identifiability_problem(fit).find("reproduce"), std::string::npos);
+  fit.reproduced_gain_error = NAN;
+  EXPECT_NE(phrisim::identifiability_problem(fit), "");
+  fit.reproduced_gain_error = 0.002;
+  fit.condition = 1e9;
+  EXPECT_NE(phrisim::identifiability_problem(fit).find("condition"), std::string::npos);
+}

@@ -65,7 +65,8 @@ TEST(ScenarioFields, EveryLeafIsWrittenAndReadBack) {
       "plant: {dof: 1}\n"
       "task: {ref_h_schedule: [[1, [2, 0]]]}\n"
       "controller: {alpha: 0.4, arbitration: {gain: 0.03}}\n"
-      "human: {belief: {type: lqr, alpha: 0.3}}\n";
+      "human: {belief: {type: lqr, alpha: 0.3}}\n"
+      "video: {force_scale: 25}\n";
   const LoadedScenario l = load_scenario_text(text, "every_leaf.yaml");
   const std::string& y = l.points.at(0).resolved_yaml();
   const scenario_detail::YNode tree = scenario_detail::parse_yaml(y, "resolved", true);
