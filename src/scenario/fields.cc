@@ -193,9 +193,10 @@ void check_steps(const CheckContext& k, const SimSpec& s) {
     k.fail(k.first_of({dt, dur}),
            "sim.dt must not exceed sim.duration (got dt = " + fmt_double(s.dt) +
                " s, duration = " + fmt_double(s.duration) + " s)");
-  if (steps > kMaxSteps)
-    k.fail(k.first_of({dt, dur}),
-           "sim.duration / sim.dt is " + fmt_double(steps) + " steps (expected at most 1e8)");
+  if (steps > kMaxSteps)  // a long duration is the likelier mistake: point at it first
+    k.fail(k.first_of({dur, dt}), "sim.duration / sim.dt = " + fmt_short(s.duration) + " s / " +
+                                      fmt_short(s.dt) + " s is " + fmt_short(steps) +
+                                      " steps (expected at most 1e8)");
   if (!whole_multiple(s.duration, s.dt))
     k.fail(k.first_of({dur, dt}),
            "sim.duration must be a whole number of sim.dt steps (got duration / dt = " +
@@ -260,7 +261,11 @@ void visit_sim(FieldVisitor& v, SimSpec& s, int n) {
                "in 1 DOF it must agree with `axis`; the linear engine ignores it",
                "`[axis]` in 1 DOF, else the first n of `[x, y, z, rx, ry, rz]`"});
   v.check([&](const CheckContext& k) { check_axes(k, s, n); });
-  v.section("sensor", {}, [&] { visit_sensor(v, s.sensor); });
+  v.section("sensor",
+            {"",
+             "the UR5's wrist force/torque sensor (MuJoCo engine only; the linear engine "
+             "measures the human's effort of the previous step exactly and ignores it)"},
+            [&] { visit_sensor(v, s.sensor); });
 }
 
 void visit_metrics(FieldVisitor& v, MetricsSpec& m, double duration) {

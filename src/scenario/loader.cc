@@ -93,6 +93,13 @@ YNode load_tree(const std::string& label, const std::string& text,
   if (!v.is_scalar() || v.text.empty())
     fail_at(ctx, v.loc, "extends: expected the path of a base scenario file, got " + kind_name(v));
   fs::path base(v.text);
+  // Only scenario files: a base is echoed in error messages (line and caret), and running as
+  // root, `extends: /etc/shadow` must not print a line of the password file.
+  const std::string ext_name = base.extension().string();
+  if (ext_name != ".yaml" && ext_name != ".yml")
+    fail_at(
+        ctx, v.loc,
+        "extends: expected a scenario file ending in .yaml or .yml, got '" + shorten(v.text) + "'");
   if (base.is_relative()) base = fs::path(label).parent_path() / base;
   const std::string base_label = base.lexically_normal().string();
   std::error_code ec;
