@@ -19,4 +19,10 @@ add_test(NAME regress_paper
 add_test(NAME regress_ur5
          COMMAND $<TARGET_FILE:phrisim> regress ${CMAKE_SOURCE_DIR}/scenarios/ur5/experiment.yaml
                  --golden ${CMAKE_SOURCE_DIR}/tests/golden)
-set_tests_properties(regress_paper regress_ur5 PROPERTIES LABELS regress TIMEOUT 600)
+# Every shipped scenario (scenarios/**/*.yaml) against its goldens: a new scenario without
+# goldens fails here ("golden(s) missing") until `phrisim regress ... --update` made them.
+file(GLOB_RECURSE phrisim_shipped_scenarios CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scenarios/*.yaml)
+add_test(NAME regress_shipped
+         COMMAND $<TARGET_FILE:phrisim> regress ${phrisim_shipped_scenarios} -j 2
+                 --golden ${CMAKE_SOURCE_DIR}/tests/golden)
+set_tests_properties(regress_paper regress_ur5 regress_shipped PROPERTIES LABELS regress TIMEOUT 600)
