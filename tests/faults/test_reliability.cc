@@ -336,3 +336,17 @@ TEST_F(Reliability, EndlessAndSparseIocInputsStayUnder64MB) {
 }
 
 }  // namespace
+
+namespace {
+// `validate` checks every file it is given, as linters do: each bad one is named, exit 2.
+TEST_F(Reliability, ValidateReportsEveryBadFile) {
+  const fs::path good = scenario("good.yaml", "good");
+  const fs::path bad1 = write("bad1.yaml", "name: b1\ncontroller: {alpha: 2}\n");
+  const fs::path bad2 = write("bad2.yaml", "name: b2\nplant: {M: -1}\n");
+  const Proc r = run({"validate", bad1.string(), good.string(), bad2.string()});
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("bad1.yaml:2:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bad2.yaml:2:"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("good.yaml: ok"), std::string::npos) << r.out;
+}
+}  // namespace
