@@ -19,10 +19,10 @@
 
 #include "common/error.h"
 #include "human_models/ioc.h"
-#include "runner/from_scenario.h"
-#include "scenario/ioc_fit_file.h"
 #include "python/env_core.h"
+#include "runner/from_scenario.h"
 #include "runner/runner.h"
+#include "scenario/ioc_fit_file.h"
 #include "sim/mujoco/mujoco_scene.h"
 #include "sim/trajectory_table.h"
 
