@@ -128,9 +128,15 @@ void prepare_output_dir(const fs::path& dir, const std::string& source_file,
   std::vector<std::string> owned(earlier.begin(), earlier.end());
   write_marker(dir, source, owned);  // so that a kill during the clearing leaves them listed
 
-  for (const char* claim : {"index.csv", "summary.json"}) remove_file(dir / claim);
-  for (const char* file : {"trajectory.csv", "scenario.resolved.yaml", "video.mp4"})
-    remove_file(dir / file);
+  // Only names an earlier phrisim run wrote (it left a marker) or this run will write: a file of
+  // the user's own under such a name in a folder phrisim never wrote stays.
+  const bool earlier_run = old.is_object();
+  const bool sweep = !folders.empty();
+  if (earlier_run || sweep) remove_file(dir / "index.csv");
+  if (earlier_run || !sweep)
+    for (const char* file :
+         {"summary.json", "trajectory.csv", "scenario.resolved.yaml", "video.mp4"})
+      remove_file(dir / file);
   const std::set<std::string> wanted(folders.begin(), folders.end());
   for (const std::string& f : earlier) {
     if (keep_listed && wanted.count(f)) continue;

@@ -350,3 +350,15 @@ TEST_F(Reliability, ValidateReportsEveryBadFile) {
   EXPECT_NE(r.out.find("good.yaml: ok"), std::string::npos) << r.out;
 }
 }  // namespace
+
+namespace {
+// A folder phrisim never wrote keeps the user's files, even under names phrisim uses.
+TEST_F(Reliability, AFirstRunKeepsTheUsersOwnFiles) {
+  const fs::path out = dir_ / "mine";
+  fs::create_directories(out);
+  std::ofstream(out / "index.csv") << "my,own\n";
+  ASSERT_EQ(run({"run", scenario("a.yaml", "first").string(), "-o", out.string()}).code, 0);
+  EXPECT_EQ(slurp(out / "index.csv"), "my,own\n");  // a single point writes no index.csv
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
+}
+}  // namespace
