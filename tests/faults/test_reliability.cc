@@ -327,11 +327,18 @@ TEST_F(Reliability, EndlessAndSparseIocInputsStayUnder64MB) {
   const fs::path sparse = dir_ / "sparse.csv";
   { std::ofstream f(sparse); }
   fs::resize_file(sparse, fs::file_size(sparse) + (uintmax_t{2} << 30));  // 2 GB of holes
+  // The same command on a one-line file: the process's own floor (ASan's shadow memory alone
+  // is over 100 MB), against which a hostile input may add little.
+  const fs::path tiny = write("tiny.csv", "t\n");
+  const long floor_kb = run({"ioc", tiny.string(), "--scenario", sc.string()}).max_rss_kb;
   for (const std::string& input : {std::string("/dev/zero"), sparse.string()}) {
     const Proc r = run({"ioc", input, "--scenario", sc.string()});
     EXPECT_EQ(r.code, 2) << input << ": " << r.err;
     EXPECT_NE(r.err.find("longer than"), std::string::npos) << r.err;
+    EXPECT_LT(r.max_rss_kb, floor_kb + 16 * 1024) << input << " (floor " << floor_kb << " kB)";
+#ifndef PHRISIM_SANITIZED
     EXPECT_LT(r.max_rss_kb, 64 * 1024) << input;
+#endif
   }
 }
 
