@@ -27,8 +27,9 @@ inline constexpr const char* kRunMarkerName = ".phrisim-run.json";
 // the results of another scenario file that still exists (the same `name`, easily inherited
 // through `extends`); then removes what an earlier run left there, completion claims first
 // (index.csv, summary.json), so that a kill at any moment never leaves old results looking
-// current. Only names an earlier phrisim run wrote (its marker) or this run writes are removed. With `keep_listed` (batch --resume) the earlier point folders named in `folders`
-// stay, for the resume to judge; every other earlier point folder goes.
+// current. Only names an earlier phrisim run wrote (its marker) or this run writes are removed.
+// With `keep_listed` (batch --resume) the earlier point folders named in `folders` stay, for the
+// resume to judge; every other earlier point folder goes.
 void prepare_output_dir(const std::filesystem::path& dir, const std::string& source,
                         const std::vector<std::string>& folders, bool keep_listed);
 
