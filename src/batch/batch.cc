@@ -60,12 +60,6 @@ struct Job {
   fs::path final_dir, tmp_dir;
 };
 
-void remove_tree(const fs::path& p) {
-  std::error_code ec;
-  fs::remove_all(p, ec);
-  if (ec) throw RunError("cannot remove " + p.string() + ": " + ec.message());
-}
-
 // Runs one point into its temporary folder and renames it into place when complete. Never
 // throws: failures become a failed outcome with the reason.
 PointOutcome run_job(const Job& job, const ScenarioPoint& point, const PointRecord& record,

@@ -2,12 +2,12 @@
 
 #include <sys/stat.h>
 
-#include <fstream>
 #include <set>
 
 #include <nlohmann/json.hpp>
 
 #include "common/atomic_file.h"
+#include "common/bounded_read.h"
 #include "common/error.h"
 
 namespace phrisim {
@@ -17,18 +17,16 @@ using json = nlohmann::ordered_json;
 namespace {
 
 constexpr const char* kNamesMarker = ".phrisim-names.json";
-constexpr std::uintmax_t kMarkerMaxBytes = 64u << 20;  // 100k folders take about 3 MB
+constexpr size_t kMarkerMaxBytes = size_t{64} << 20;  // 100k folders take about 3 MB
 
 // The marker's JSON, or null when it is missing, too large or not JSON (then it is ignored:
 // phrisim rewrites it, it never trusts it for more than which folders to clear).
 json read_marker(const fs::path& path) {
   struct stat st {};
-  if (::lstat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode) ||
-      static_cast<std::uintmax_t>(st.st_size) > kMarkerMaxBytes)
-    return nullptr;
-  std::ifstream in(path, std::ios::binary);
-  std::string text(static_cast<size_t>(st.st_size), '\0');
-  if (!in.read(text.data(), static_cast<std::streamsize>(text.size()))) return nullptr;
+  if (::lstat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return nullptr;  // no symlink
+  ReadFailure why = ReadFailure::none;
+  const std::string text = read_file_bounded(path, kMarkerMaxBytes, &why);
+  if (why != ReadFailure::none) return nullptr;
   json j = json::parse(text, nullptr, /*allow_exceptions=*/false);
   return j.is_object() ? j : json(nullptr);
 }
@@ -45,12 +43,6 @@ bool another_existing_file(const std::string& recorded, const std::string& sourc
   std::error_code ec;
   if (!fs::exists(recorded, ec)) return false;  // moved or deleted: its results are orphans
   return !fs::equivalent(recorded, source, ec);
-}
-
-void remove_tree(const fs::path& p) {
-  std::error_code ec;
-  fs::remove_all(p, ec);
-  if (ec) throw RunError("cannot remove " + p.string() + ": " + ec.message());
 }
 
 void remove_file(const fs::path& p) {
@@ -82,6 +74,12 @@ void ensure_directory(const fs::path& dir) {
   if (ec || !fs::is_directory(dir))
     throw RunError("cannot create output directory " + dir.string() + ": " +
                    (ec ? ec.message() : "not a directory"));
+}
+
+void remove_tree(const fs::path& p) {
+  std::error_code ec;
+  fs::remove_all(p, ec);
+  if (ec) throw RunError("cannot remove " + p.string() + ": " + ec.message());
 }
 
 fs::path point_tmp_dir(const fs::path& final_dir) {

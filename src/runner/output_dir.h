@@ -10,6 +10,9 @@ namespace phrisim {
 // Creates `dir` (and its parents); throws RunError naming it when it cannot.
 void ensure_directory(const std::filesystem::path& dir);
 
+// Removes `p` and everything below it (nothing when missing); throws RunError naming it.
+void remove_tree(const std::filesystem::path& p);
+
 // The temporary and the set-aside siblings of a point folder.
 std::filesystem::path point_tmp_dir(const std::filesystem::path& final_dir);
 std::filesystem::path point_old_dir(const std::filesystem::path& final_dir);

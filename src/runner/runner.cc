@@ -7,6 +7,7 @@
 #include <fstream>
 #include <memory>
 
+#include "common/bounded_read.h"
 #include "common/error.h"
 #include "common/numfmt.h"
 #include "human_models/human.h"
@@ -41,14 +42,10 @@ namespace {
 // The bytes of an input file, or a marker of why there are none (a missing fit file then
 // hashes differently from any content, and the run itself reports the problem).
 std::string input_file_bytes(const fs::path& path) {
-  constexpr std::uintmax_t kMaxInputBytes = 64u << 20;
-  std::error_code ec;
-  const std::uintmax_t size = fs::file_size(path, ec);
-  if (ec || size > kMaxInputBytes) return "<unreadable>";
-  std::ifstream in(path, std::ios::binary);
-  std::string bytes(static_cast<size_t>(size), '\0');
-  if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()))) return "<unreadable>";
-  return bytes;
+  constexpr size_t kMaxInputBytes = size_t{64} << 20;
+  ReadFailure why = ReadFailure::none;
+  std::string bytes = read_file_bounded(path, kMaxInputBytes, &why);
+  return why == ReadFailure::none ? bytes : "<" + read_failure_text(why, kMaxInputBytes) + ">";
 }
 }  // namespace
 

@@ -38,15 +38,10 @@ Game plain_game(const Scenario& sc) {
   return g;
 }
 
-// Classical RK4 of z' = A z + B_h u_h(z) + B_r u_r(z) with a fine step.
-Vec rk4(const Game& g, const ControllerGains& k, Vec z, double T, int steps) {
+// z' = A z + B_h u_h(z) + B_r u_r(z) by RK4 in fine steps.
+Vec rk4(const Game& g, const ControllerGains& k, const Vec& z, double T, int steps) {
   auto f = [&](const Vec& x) { return Vec(g.A * x + g.Bh * k.u_h(x) + g.Br * k.u_r(x)); };
-  const double h = T / steps;
-  for (int i = 0; i < steps; ++i) {
-    const Vec k1 = f(z), k2 = f(z + 0.5 * h * k1), k3 = f(z + 0.5 * h * k2), k4 = f(z + h * k3);
-    z += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
-  }
-  return z;
+  return support::rk4(f, z, T, steps);
 }
 
 TEST(ClosedFormLoop, MatchesFineRk4AtEverySample) {

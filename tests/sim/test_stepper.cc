@@ -6,20 +6,15 @@
 #include "sim/linear_engine.h"
 #include "sim/loop.h"
 #include "support/games.h"
+#include "support/loops.h"
 
 namespace phrisim {
 namespace {
 
-// Classical RK4 of M a + D v = u (K = 0, the paper plant) with u held, fine steps.
-Vec rk4_held(Vec z, double u, double T) {
+// M a + D v = u (K = 0, the paper plant) with u held, by RK4 in fine steps.
+Vec rk4_held(const Vec& z, double u, double T) {
   auto f = [&](const Vec& x) { return Vec((Vec(2) << x(1), (u - 25 * x(1)) / 10).finished()); };
-  const int n = 200;
-  const double h = T / n;
-  for (int i = 0; i < n; ++i) {
-    const Vec k1 = f(z), k2 = f(z + 0.5 * h * k1), k3 = f(z + 0.5 * h * k2), k4 = f(z + h * k3);
-    z += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
-  }
-  return z;
+  return support::rk4(f, z, T, 200);
 }
 
 TEST(Stepper, ExternalEffortsDriveThePlantAndCostWhatEq6Integrates) {

@@ -9,6 +9,18 @@
 
 namespace phrisim::support {
 
+// Classical RK4 of z' = f(z) over [0, T] in `steps` equal steps: the independent integrator the
+// loop tests compare the exact (ZOH, closed-form) solutions with.
+template <class F>
+Vec rk4(F&& f, Vec z, double T, int steps) {
+  const double h = T / steps;
+  for (int i = 0; i < steps; ++i) {
+    const Vec k1 = f(z), k2 = f(z + 0.5 * h * k1), k3 = f(z + 0.5 * h * k2), k4 = f(z + h * k3);
+    z += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  return z;
+}
+
 // `sc` with sim.dt = dt, an ideal human on gains `k`, run to the end; ok is expected.
 inline Vec final_state(const Scenario& sc, const Game& g, const ControllerGains& k, double dt,
                        bool closed) {
