@@ -8,6 +8,7 @@
 
 #include "common/numfmt.h"
 #include "controllers/fortran.h"
+#include "controllers/small_gemm.h"
 
 namespace phrisim {
 namespace {
@@ -66,9 +67,11 @@ bool certainly_hurwitz(const Mat& M) {
   const Mat I = Mat::Identity(n, n);
   const Eigen::PartialPivLU<Mat> lu(M - c * I);
   Mat C = lu.solve(M + c * I);
+  Mat C2;
   for (int k = 0; k < 8; ++k) {
     if (C.cwiseAbs().colwise().sum().maxCoeff() < 0.5) return true;
-    C = (C * C).eval();
+    small_product(C, C, C2);
+    C.swap(C2);
   }
   return false;
 }
@@ -81,9 +84,11 @@ double max_real_part(const Mat& M) {
 
 // Relative residual of 0 = A'P + PA - PGP + Q (definition in care.h) and the residual matrix.
 double residual_g(const Mat& A, const Mat& G, const Mat& Q, const Mat& P, Mat* res = nullptr) {
-  const Mat AtP = A.transpose() * P;
+  Mat AtP, PG, PGP;
+  small_product(A.transpose(), P, AtP);
   const Mat PA = AtP.transpose();  // P symmetric
-  const Mat PGP = P * G * P;
+  small_product(P, G, PG);
+  small_product(PG, P, PGP);
   Mat Rm = AtP + PA - PGP + Q;
   const double num_norm = Rm.norm();
   const double den = AtP.norm() + PA.norm() + PGP.norm() + Q.norm();
@@ -143,8 +148,11 @@ struct CareProblem {
 // cannot, so refinement is driven by both.
 double componentwise_residual(const CareProblem& pb, const Mat& P, const Mat& E) {
   const Mat Pa = P.cwiseAbs();
-  const Mat AtPa = pb.A.cwiseAbs().transpose() * Pa;
-  const Mat S = AtPa + AtPa.transpose() + Pa * pb.G.cwiseAbs() * Pa + pb.Q.cwiseAbs();
+  Mat AtPa, PaGa, PaGaPa;
+  small_product(pb.A.cwiseAbs().transpose(), Pa, AtPa);
+  small_product(Pa, pb.G.cwiseAbs(), PaGa);
+  small_product(PaGa, Pa, PaGaPa);
+  const Mat S = AtPa + AtPa.transpose() + PaGaPa + pb.Q.cwiseAbs();
   double w = 0;
   for (Eigen::Index j = 0; j < S.cols(); ++j)
     for (Eigen::Index i = 0; i < S.rows(); ++i)
@@ -290,18 +298,26 @@ CareResult sda(const CareProblem& pb, const CareOptions& opt) {
   Mat Hk = 2 * gamma * Wi * Q * Agi;  // H_0 = 2 gamma W^-1 Q A_g^-1
   constexpr int kMaxDoublings = 60;
   bool converged = false;
-  Mat EG(n, 2 * n);
+  // The products go through small_product (an AVX2/FMA kernel where the CPU has one); the
+  // buffers are reused across steps.
+  Mat EG(n, 2 * n), M, Mi_EG, Et, EtH, dH, MiG_Et, dG, E_next;
   for (int k = 0; k < kMaxDoublings; ++k) {
-    const Eigen::PartialPivLU<Mat> M_lu(I + Gk * Hk);
+    small_product(Gk, Hk, M);
+    M.diagonal().array() += 1.0;  // I + G_k H_k
+    const Eigen::PartialPivLU<Mat> M_lu(M);
     EG << E, Gk;
-    const Mat Mi_EG = M_lu.solve(EG);  // (I + G_k H_k)^-1 [E_k, G_k] in one solve
+    small_product(M_lu.inverse(), EG, Mi_EG);  // (I + G_k H_k)^-1 [E_k, G_k]
     const auto Mi_E = Mi_EG.leftCols(n);
     const auto Mi_G = Mi_EG.rightCols(n);
-    const Mat Et = E.transpose();
-    const Mat dH = (Et * Hk) * Mi_E;
-    Gk += E * (Mi_G * Et);
+    Et = E.transpose();
+    small_product(Et, Hk, EtH);
+    small_product(EtH, Mi_E, dH);  // E' H (I + G H)^-1 E
+    small_product(Mi_G, Et, MiG_Et);
+    small_product(E, MiG_Et, dG);  // E (I + G H)^-1 G E'
+    small_product(E, Mi_E, E_next);
+    Gk += dG;
     Hk += dH;
-    E = (E * Mi_E).eval();
+    E.swap(E_next);
     if (!Hk.allFinite()) break;
     // Quadratic convergence: the next update is O(||E_{k+1}||^2) relative, so stop once that
     // is below rounding, or when this update already was.
