@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <ctime>
 #include <deque>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -105,37 +106,26 @@ void check_names(const std::vector<LoadedScenario>& files) {
   }
 }
 
-}  // namespace
-
-BatchResult run_batch(const std::vector<LoadedScenario>& files, const BatchOptions& opt) {
-  check_names(files);
-  const std::vector<FileRecord> records = file_records(files);
-  const fs::path& root = opt.out;
-  ensure_directory(root);
-  // One writer per folder: a second batch on it fails (shards sharing a folder lock their own
-  // name, and each touches only its points).
-  const DirLock lock(root, opt.shard.active()
-                               ? ".phrisim-shard-" + std::to_string(opt.shard.index) + "-of-" +
-                                     std::to_string(opt.shard.count) + ".lock"
-                               : std::string(".phrisim.lock"));
-  std::vector<std::pair<std::string, std::string>> names;
-  for (const LoadedScenario& f : files) names.emplace_back(f.name, f.path);
-  claim_names(root, names);  // refuses a name whose results here came from another file
-  remove_stale_temporaries(root);
-
-  // Plan: this shard's points, the complete ones taken as they are under --resume.
-  BatchResult result;
-  Outcomes outcomes(files.size());
+// This shard's points: the complete ones taken as they are under --resume (counted in
+// `result`), the others as jobs. An unsharded batch owns each swept file's folder: earlier
+// points not of this sweep (or, without --resume, all earlier points) go before anything runs.
+struct Plan {
+  Outcomes outcomes;
   std::vector<Job> jobs;
   bool needs_ur5 = false;
+};
+
+Plan plan_jobs(const std::vector<LoadedScenario>& files, const std::vector<FileRecord>& records,
+               const BatchOptions& opt, BatchResult& result) {
+  const fs::path& root = opt.out;
+  Plan plan;
+  plan.outcomes.resize(files.size());
   size_t global = 0;
   for (size_t f = 0; f < files.size(); ++f) {
-    outcomes[f].resize(files[f].points.size());
+    plan.outcomes[f].resize(files[f].points.size());
     if (files[f].has_sweep) {
       const fs::path dir = root / files[f].name;
       ensure_directory(dir);
-      // An unsharded batch owns the file's folder: earlier points not of this sweep (or, without
-      // --resume, all earlier points) go before anything runs, index.csv first.
       if (!opt.shard.active())
         prepare_output_dir(dir, files[f].path, folders_of(files[f]), opt.resume);
     }
@@ -151,39 +141,34 @@ BatchResult run_batch(const std::vector<LoadedScenario>& files, const BatchOptio
         if (auto o = read_complete_point(job.final_dir, records[f].points[i])) {
           ++result.skipped;
           if (!o->ok) ++result.failed;
-          outcomes[f][i] = std::move(*o);
+          plan.outcomes[f][i] = std::move(*o);
           continue;
         }
       }
-      if (p.scenario.sim.engine == "mujoco") needs_ur5 = true;
-      jobs.push_back(std::move(job));
+      if (p.scenario.sim.engine == "mujoco") plan.needs_ur5 = true;
+      plan.jobs.push_back(std::move(job));
     }
   }
-  if (opt.shard.active()) {
-    const fs::path manifest = root / ("shard-" + std::to_string(opt.shard.index) + "-of-" +
-                                      std::to_string(opt.shard.count) + ".json");
-    json m;
-    m["phrisim_shard"] = {{"index", opt.shard.index}, {"count", opt.shard.count}};
-    m["files"] = records_to_json(records);
-    write_file_atomic(manifest, m.dump(1) + "\n");
-  }
+  return plan;
+}
 
-  RunOptions run_opt;
-  if (needs_ur5) run_opt.ur5 = load_ur5_scene();  // one immutable mjModel for every worker
-  std::optional<PlotProcess> plotter;             // imports matplotlib while the points run
-  if (!opt.shard.active() && opt.plots && !swept_file_names(records).empty())
-    plotter.emplace(root, swept_file_names(records));
+void write_shard_manifest(const BatchOptions& opt, const std::vector<FileRecord>& records) {
+  const fs::path manifest = opt.out / ("shard-" + std::to_string(opt.shard.index) + "-of-" +
+                                       std::to_string(opt.shard.count) + ".json");
+  json m;
+  m["phrisim_shard"] = {{"index", opt.shard.index}, {"count", opt.shard.count}};
+  m["files"] = records_to_json(records);
+  write_file_atomic(manifest, m.dump(1) + "\n");
+}
 
-  // Workers take jobs in order; the calling thread collects outcomes, draws the progress and
-  // rewrites the indexes (at most once a second, and at the end).
-  // SIGINT/SIGTERM: the running points stop (abandoned, their temporary folders removed), no
-  // new point starts; a second signal exits at once.
-  std::optional<StopSignals> signals;
-  if (opt.handle_signals) {
-    signals.emplace();
-    run_opt.stop = &signals->flag();
-  }
-  auto stop_signal = [&] { return signals ? signals->signal() : 0; };
+// Runs the jobs on opt.jobs workers, which take them in order; the calling thread collects the
+// outcomes into plan.outcomes, draws the progress and rewrites the indexes (at most once a
+// second). A signal (`stop_signal` non-zero) stops new points from starting; the running ones
+// stop through run_opt.stop. Returns the number of points done.
+size_t run_jobs(const std::vector<LoadedScenario>& files, const std::vector<FileRecord>& records,
+                const BatchOptions& opt, const RunOptions& run_opt,
+                const std::function<int()>& stop_signal, Plan& plan, BatchResult& result) {
+  const std::vector<Job>& jobs = plan.jobs;
   std::mutex mutex;
   std::condition_variable cv;
   std::deque<std::pair<size_t, PointOutcome>> finished;
@@ -213,12 +198,6 @@ BatchResult run_batch(const std::vector<LoadedScenario>& files, const BatchOptio
   std::vector<bool> dirty(files.size(), false);
   auto last_index = std::chrono::steady_clock::now();
   size_t done = 0, failed_now = 0;
-  auto flush_indexes = [&] {
-    if (opt.shard.active()) return;
-    write_indexes(root, records, outcomes, dirty);
-    std::fill(dirty.begin(), dirty.end(), false);
-    last_index = std::chrono::steady_clock::now();
-  };
   {
     std::unique_lock<std::mutex> lock(mutex);
     for (;;) {
@@ -235,27 +214,70 @@ BatchResult run_batch(const std::vector<LoadedScenario>& files, const BatchOptio
           result.failures.push_back(files[job.file].name +
                                     (o.folder.empty() ? "" : "/" + o.folder) + ": " + o.reason);
         }
-        outcomes[job.file][job.point] = std::move(o);
+        plan.outcomes[job.file][job.point] = std::move(o);
         dirty[job.file] = true;
       }
       lock.unlock();
       progress.update(done, failed_now);
-      if (std::chrono::steady_clock::now() - last_index > std::chrono::seconds(1)) flush_indexes();
+      if (!opt.shard.active() &&
+          std::chrono::steady_clock::now() - last_index > std::chrono::seconds(1)) {
+        write_indexes(opt.out, records, plan.outcomes, dirty);
+        std::fill(dirty.begin(), dirty.end(), false);
+        last_index = std::chrono::steady_clock::now();
+      }
       lock.lock();
       if (workers_left == 0 && finished.empty()) break;
     }
   }
   for (std::thread& t : workers) t.join();
   progress.finish(done, failed_now);
-  result.ran = done;
   result.failed += failed_now;
+  return done;
+}
+
+}  // namespace
+
+BatchResult run_batch(const std::vector<LoadedScenario>& files, const BatchOptions& opt) {
+  check_names(files);
+  const std::vector<FileRecord> records = file_records(files);
+  const fs::path& root = opt.out;
+  ensure_directory(root);
+  // One writer per folder: a second batch on it fails (shards sharing a folder lock their own
+  // name, and each touches only its points).
+  const DirLock lock(root, opt.shard.active()
+                               ? ".phrisim-shard-" + std::to_string(opt.shard.index) + "-of-" +
+                                     std::to_string(opt.shard.count) + ".lock"
+                               : std::string(".phrisim.lock"));
+  std::vector<std::pair<std::string, std::string>> names;
+  for (const LoadedScenario& f : files) names.emplace_back(f.name, f.path);
+  claim_names(root, names);  // refuses a name whose results here came from another file
+  remove_stale_temporaries(root);
+
+  BatchResult result;
+  Plan plan = plan_jobs(files, records, opt, result);
+  if (opt.shard.active()) write_shard_manifest(opt, records);
+
+  RunOptions run_opt;
+  if (plan.needs_ur5) run_opt.ur5 = load_ur5_scene();  // one immutable mjModel for every worker
+  std::optional<PlotProcess> plotter;                  // imports matplotlib while points run
+  if (!opt.shard.active() && opt.plots && !swept_file_names(records).empty())
+    plotter.emplace(root, swept_file_names(records));
+  // SIGINT/SIGTERM: the running points stop (abandoned, their temporary folders removed), no
+  // new point starts; a second signal exits at once.
+  std::optional<StopSignals> signals;
+  if (opt.handle_signals) {
+    signals.emplace();
+    run_opt.stop = &signals->flag();
+  }
+  const std::function<int()> stop_signal = [&] { return signals ? signals->signal() : 0; };
+  const size_t done = run_jobs(files, records, opt, run_opt, stop_signal, plan, result);
+  result.ran = done;
   result.signal = stop_signal();
 
   if (!opt.shard.active()) {
-    std::fill(dirty.begin(), dirty.end(), true);
-    flush_indexes();
-    write_report(root, records, outcomes, opt.plots && !result.signal,
-                 result.signal == 0 && done == jobs.size(), plotter ? &*plotter : nullptr);
+    write_indexes(root, records, plan.outcomes, std::vector<bool>(files.size(), true));
+    write_report(root, records, plan.outcomes, opt.plots && !result.signal,
+                 result.signal == 0 && done == plan.jobs.size(), plotter ? &*plotter : nullptr);
     for (const LoadedScenario& f : files)
       if (f.has_sweep) finish_output_dir(root / f.name, f.path, folders_of(f));
   }

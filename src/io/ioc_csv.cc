@@ -46,6 +46,64 @@ std::vector<Field> split_fields(std::string_view line) {
   return out;
 }
 
+// The header's columns: which field holds t, x, v, uh and (all or none) ur, in that order.
+struct CsvLayout {
+  std::vector<std::string> names;  // every header field, in file order
+  std::vector<int> cols;           // field index of t, x_1..x_n, v_1..v_n, uh_1..uh_n[, ur_..]
+  int n = 0, n_ur = 0;
+};
+
+CsvLayout parse_header(const std::string& file, std::string_view line) {
+  CsvLayout out;
+  struct Column {
+    std::string name;
+    int col;
+  };
+  std::vector<Column> header;
+  for (const Field& f : split_fields(line)) header.push_back({std::string(f.text), f.col});
+  std::map<std::string, int, std::less<>> index;
+  for (size_t i = 0; i < header.size(); ++i) {
+    const std::string& name = header[i].name;
+    if (name.empty())
+      throw InputError(SourceLoc{file, 1, header[i].col}, "empty column name in the header");
+    if (!index.emplace(name, static_cast<int>(i)).second)
+      throw InputError(SourceLoc{file, 1, header[i].col}, "duplicate column '" + name + "'");
+  }
+  auto has = [&](const std::string& n) { return index.count(n) > 0; };
+  const std::string expected = " (expected columns t,x_1..x_n,v_1..v_n,uh_1..uh_n[,ur_1..ur_n])";
+  if (!has("t")) throw InputError(SourceLoc{file, 1, 1}, "missing column 't'" + expected);
+  int n = 0;
+  while (has("x_" + std::to_string(n + 1))) ++n;
+  if (n == 0) throw InputError(SourceLoc{file, 1, 1}, "missing column 'x_1'" + expected);
+  if (n > 6) throw InputError(SourceLoc{file, 1, 1}, "more than 6 DOF (x_7 present)");
+  for (const char* p : {"v_", "uh_", "ur_", "x_"}) {
+    std::string extra = p + std::to_string(n + 1);
+    if (has(extra))
+      throw InputError(SourceLoc{file, 1, header[index.find(extra)->second].col},
+                       "column '" + extra + "' but only " + std::to_string(n) +
+                           " position column(s) x_1..x_" + std::to_string(n));
+  }
+  std::vector<int>& cols = out.cols;
+  cols.push_back(index.find("t")->second);
+  for (const char* p : {"x_", "v_", "uh_"})
+    for (int k = 1; k <= n; ++k) {
+      std::string name = p + std::to_string(k);
+      if (!has(name))
+        throw InputError(SourceLoc{file, 1, 1}, "missing column '" + name + "'" + expected);
+      cols.push_back(index.find(name)->second);
+    }
+  int n_ur = 0;
+  for (int k = 1; k <= n; ++k) n_ur += has("ur_" + std::to_string(k)) ? 1 : 0;
+  if (n_ur != 0 && n_ur != n)
+    throw InputError(SourceLoc{file, 1, 1}, "ur_* columns must be all present (ur_1..ur_" +
+                                                std::to_string(n) + ") or none");
+  for (int k = 1; k <= n_ur; ++k) cols.push_back(index.find("ur_" + std::to_string(k))->second);
+  for (const Column& c : header) out.names.push_back(c.name);
+  out.n = n;
+  out.n_ur = n_ur;
+  return out;
+}
+
 }  // namespace
 
 IocData read_ioc_csv(const std::filesystem::path& csv) {
@@ -77,52 +135,10 @@ IocData read_ioc_csv(const std::filesystem::path& csv) {
   if (line.find('\0') != std::string::npos)
     throw InputError(SourceLoc{file, 1, 1}, "binary data, not a CSV header");
 
-  const std::vector<Field> header_fields = split_fields(line);
-  struct Column {
-    std::string name;
-    int col;
-  };
-  std::vector<Column> header;  // owns the names: `line` is reused for the rows
-  for (const Field& f : header_fields) header.push_back({std::string(f.text), f.col});
-  std::map<std::string, int, std::less<>> index;
-  for (size_t i = 0; i < header.size(); ++i) {
-    const std::string& name = header[i].name;
-    if (name.empty())
-      throw InputError(SourceLoc{file, 1, header[i].col}, "empty column name in the header");
-    if (!index.emplace(name, static_cast<int>(i)).second)
-      throw InputError(SourceLoc{file, 1, header[i].col}, "duplicate column '" + name + "'");
-  }
-  auto has = [&](const std::string& n) { return index.count(n) > 0; };
-  const std::string expected = " (expected columns t,x_1..x_n,v_1..v_n,uh_1..uh_n[,ur_1..ur_n])";
-  if (!has("t")) throw InputError(SourceLoc{file, 1, 1}, "missing column 't'" + expected);
-  int n = 0;
-  while (has("x_" + std::to_string(n + 1))) ++n;
-  if (n == 0) throw InputError(SourceLoc{file, 1, 1}, "missing column 'x_1'" + expected);
-  if (n > 6) throw InputError(SourceLoc{file, 1, 1}, "more than 6 DOF (x_7 present)");
-  for (const char* p : {"v_", "uh_", "ur_", "x_"}) {
-    std::string extra = p + std::to_string(n + 1);
-    if (has(extra))
-      throw InputError(SourceLoc{file, 1, header[index.find(extra)->second].col},
-                       "column '" + extra + "' but only " + std::to_string(n) +
-                           " position column(s) x_1..x_" + std::to_string(n));
-  }
-  std::vector<int> cols;  // t, x, v, uh, [ur]
-  cols.push_back(index.find("t")->second);
-  for (const char* p : {"x_", "v_", "uh_"})
-    for (int k = 1; k <= n; ++k) {
-      std::string name = p + std::to_string(k);
-      if (!has(name))
-        throw InputError(SourceLoc{file, 1, 1}, "missing column '" + name + "'" + expected);
-      cols.push_back(index.find(name)->second);
-    }
-  int n_ur = 0;
-  for (int k = 1; k <= n; ++k) n_ur += has("ur_" + std::to_string(k)) ? 1 : 0;
-  if (n_ur != 0 && n_ur != n)
-    throw InputError(SourceLoc{file, 1, 1}, "ur_* columns must be all present (ur_1..ur_" +
-                                                std::to_string(n) + ") or none");
-  for (int k = 1; k <= n_ur; ++k) cols.push_back(index.find("ur_" + std::to_string(k))->second);
-
-  const size_t n_fields = header.size();
+  const CsvLayout layout = parse_header(file, line);  // owns the names: `line` is reused
+  const std::vector<int>& cols = layout.cols;
+  const int n = layout.n, n_ur = layout.n_ur;
+  const size_t n_fields = layout.names.size();
   std::vector<std::vector<double>> values(cols.size());
   int blank_line = 0;
   double t_prev = -kInf;
@@ -144,7 +160,7 @@ IocData read_ioc_csv(const std::filesystem::path& csv) {
       if (!v)
         throw InputError(SourceLoc{file, line_no, fld.col},
                          "'" + std::string(fld.text.substr(0, 40)) + "' in column '" +
-                             header[cols[c]].name + "' is not a finite number");
+                             layout.names[cols[c]] + "' is not a finite number");
       values[c].push_back(*v);
     }
     const double t = values[0].back();
