@@ -209,7 +209,7 @@ void BM_WarmKleinmanCgt(benchmark::State& state) {
     Rinv.bottomRightCorner(n, n) = ((1 - a) * g.w.Rr).inverse();
     const Mat K = Rinv * B.transpose() * P;
     const Mat Acl = g.A - B * K;
-    P = solve_lyapunov(Acl, cw.Q_gt + K.transpose() * Rinv.inverse() * K);
+    P = solve_lyapunov(Acl, cw.Q_gt + K.transpose() * Rinv.inverse() * K).X;
     benchmark::DoNotOptimize(P.data());
   }
 }

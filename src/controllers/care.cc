@@ -514,20 +514,28 @@ CareResult solve_care(const Mat& A, const Mat& B, const Mat& Q, const Mat& R,
   return best;
 }
 
-Mat solve_lyapunov(const Mat& A, const Mat& Q) {
+LyapunovResult solve_lyapunov(const Mat& A, const Mat& Q) {
+  LyapunovResult r;
+  auto invalid = [&](const std::string& why) {
+    r.message = "solve_lyapunov: " + why;
+    return r;
+  };
   if (A.rows() != A.cols() || A.rows() < 1)
-    throw std::invalid_argument("solve_lyapunov: A must be square and non-empty (got " + dims(A) +
-                                ")");
+    return invalid("A must be square and non-empty (got " + dims(A) + ")");
   if (Q.rows() != A.rows() || Q.cols() != A.cols())
-    throw std::invalid_argument("solve_lyapunov: Q must be " + dims(A) + " (got " + dims(Q) + ")");
-  if (!A.allFinite() || !Q.allFinite())
-    throw std::invalid_argument("solve_lyapunov: non-finite entries");
-  if (!symmetric(Q)) throw std::invalid_argument("solve_lyapunov: Q must be symmetric");
-  Mat X;
+    return invalid("Q must be " + dims(A) + " (got " + dims(Q) + ")");
+  if (!A.allFinite() || !Q.allFinite()) return invalid("non-finite entries");
+  if (!symmetric(Q)) return invalid("Q must be symmetric");
   std::string why;
   const Mat C = -0.5 * (Q + Q.transpose());
-  if (!lyapunov_solve(A, C, X, &why)) throw std::runtime_error("solve_lyapunov: " + why);
-  return X;
+  if (!lyapunov_solve(A, C, r.X, &why)) {
+    r.X.resize(0, 0);
+    r.status = SolveStatus::no_convergence;
+    r.message = "solve_lyapunov: " + why;
+    return r;
+  }
+  r.status = SolveStatus::ok;
+  return r;
 }
 
 }  // namespace phrisim

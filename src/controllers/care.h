@@ -1,5 +1,6 @@
 // Continuous algebraic Riccati equation 0 = A'P + P A - P B R^-1 B' P + Q.
 #pragma once
+#include <limits>
 #include <string>
 
 #include "common/types.h"
@@ -16,10 +17,13 @@ enum class SolveStatus {
 const char* to_string(SolveStatus s);
 
 struct CareResult {
-  Mat P;                // symmetric stabilising solution
-  Mat K;                // R^-1 B' P
-  double residual = 0;  // ||A'P + PA - PBR^-1B'P + Q||_F / (||A'P||+||PA||+||PBR^-1B'P||+||Q||)
-  bool stabilising = false;  // A - B K Hurwitz
+  Mat P;  // symmetric stabilising solution
+  Mat K;  // R^-1 B' P
+  // NaN when no candidate P was produced (a failed solve has no residual to report).
+  double residual =
+      std::numeric_limits<double>::quiet_NaN();  // ||A'P + PA - PBR^-1B'P + Q||_F /
+                                                 // (||A'P||+||PA||+||PBR^-1B'P||+||Q||)
+  bool stabilising = false;                      // A - B K Hurwitz
   SolveStatus status = SolveStatus::invalid_input;
   std::string message;  // why, when status != ok
   std::string method;   // which algorithm produced P (e.g. "slicot-sb02od", "schur+newton")
@@ -52,8 +56,15 @@ double care_residual(const Mat& A, const Mat& B, const Mat& Q, const Mat& R, con
 bool is_hurwitz(const Mat& A_cl);
 
 // Continuous Lyapunov equation A'X + X A + Q = 0 (A Hurwitz, Q symmetric) by Bartels-Stewart
-// (LAPACK dgees + dtrsyl). Throws std::invalid_argument for bad sizes, non-finite entries or a
-// non-symmetric Q, std::runtime_error if the equation is singular.
-Mat solve_lyapunov(const Mat& A, const Mat& Q);
+// (LAPACK dgees + dtrsyl). Like solve_care it reports failure in a status, never throws:
+// invalid_input for bad sizes, non-finite entries or a non-symmetric Q, no_convergence when the
+// Schur form fails or the equation is singular (X empty then).
+struct LyapunovResult {
+  Mat X;
+  SolveStatus status = SolveStatus::invalid_input;
+  std::string message;  // why, when status != ok
+  bool ok() const { return status == SolveStatus::ok; }
+};
+LyapunovResult solve_lyapunov(const Mat& A, const Mat& Q);
 
 }  // namespace phrisim

@@ -263,6 +263,8 @@ TEST(Care, InvalidInputsAreNamed) {
   auto expect_invalid = [](const CareResult& r, const std::string& needle) {
     EXPECT_EQ(r.status, SolveStatus::invalid_input);
     EXPECT_NE(r.message.find(needle), std::string::npos) << r.message;
+    // No candidate solution: no residual to report (a 0 would read as an exact solve).
+    EXPECT_TRUE(std::isnan(r.residual)) << r.residual;
   };
   expect_invalid(solve_care(Mat::Ones(2, 3), B, Q, R), "A must be square");
   expect_invalid(solve_care(A, Mat::Ones(3, 1), Q, R), "B must have 2 rows");
@@ -284,7 +286,9 @@ TEST(Lyapunov, ResidualAndKroneckerSolution) {
   for (int n : {1, 2, 5, 12}) {
     const Mat A = random_matrix(rng, n, n) - 3.0 * std::sqrt(n) * Mat::Identity(n, n);
     const Mat Q = random_spd(rng, n);
-    const Mat X = solve_lyapunov(A, Q);
+    const LyapunovResult lr = solve_lyapunov(A, Q);
+    ASSERT_TRUE(lr.ok()) << lr.message;
+    const Mat& X = lr.X;
     EXPECT_LE((A.transpose() * X + X * A + Q).norm(), 1e-12 * Q.norm() * (1 + X.norm())) << n;
     // vec(A'X + XA) = (I (x) A' + A' (x) I) vec X.
     Mat L = Mat::Zero(n * n, n * n);
@@ -296,9 +300,13 @@ TEST(Lyapunov, ResidualAndKroneckerSolution) {
     const Vec x = L.partialPivLu().solve(-Eigen::Map<const Vec>(Q.data(), n * n));
     EXPECT_LE((Eigen::Map<const Vec>(X.data(), n * n) - x).norm(), 1e-10 * x.norm()) << n;
   }
-  EXPECT_THROW(solve_lyapunov(Mat::Identity(2, 3), Mat::Identity(2, 2)), std::invalid_argument);
+  EXPECT_EQ(solve_lyapunov(Mat::Identity(2, 3), Mat::Identity(2, 2)).status,
+            SolveStatus::invalid_input);
   // A = 0: the Lyapunov operator is singular.
-  EXPECT_THROW(solve_lyapunov(Mat::Zero(2, 2), Mat::Identity(2, 2)), std::runtime_error);
+  const LyapunovResult singular = solve_lyapunov(Mat::Zero(2, 2), Mat::Identity(2, 2));
+  EXPECT_EQ(singular.status, SolveStatus::no_convergence);
+  EXPECT_EQ(singular.X.size(), 0);
+  EXPECT_NE(singular.message.find("singular"), std::string::npos) << singular.message;
 }
 
 }  // namespace

@@ -32,7 +32,7 @@ TEST(Costs, QuadraticIntegralMatchesLyapunovClosedForm) {
     const Mat F = random_matrix(rng, n, n) - 2.5 * std::sqrt(n) * Mat::Identity(n, n);
     const Mat S = random_spd(rng, n);
     // int_0^inf e^{F's} S e^{Fs} ds = X with F'X + XF + S = 0.
-    const Mat X = solve_lyapunov(F, S);
+    const Mat X = solve_lyapunov(F, S).X;
     // Finite horizon: int_0^h = X - e^{F'h} X e^{Fh}.
     for (double h : {0.01, 0.3, 2.0}) {
       const Mat E = (F * h).exp();

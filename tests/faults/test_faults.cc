@@ -112,12 +112,15 @@ class Faults : public ::testing::Test {
     const auto j = nlohmann::json::parse(slurp(out / "summary.json"));
     EXPECT_NE(j.value("status", ""), "ok") << "summary.json says ok after a fault";
   }
+  // Every temporary phrisim makes: AtomicFile's NAME.part-XXXXXX (and the .part / .partial of
+  // earlier versions), a point's .tmp-NAME folder and the .old-NAME it sets aside; at any depth.
   static void expect_no_partial_files(const fs::path& out) {
     if (!fs::exists(out)) return;
-    for (const auto& e : fs::directory_iterator(out)) {  // AtomicFile's NAME.part-XXXXXX
-      EXPECT_EQ(e.path().filename().string().find(".part"), std::string::npos)
-          << "left behind: " << e.path();
-      EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos);
+    for (const auto& e : fs::recursive_directory_iterator(out)) {
+      const std::string name = e.path().filename().string();
+      EXPECT_EQ(name.find(".part"), std::string::npos) << "left behind: " << e.path();
+      EXPECT_NE(name.rfind(".tmp-", 0), 0u) << "left behind: " << e.path();
+      EXPECT_NE(name.rfind(".old-", 0), 0u) << "left behind: " << e.path();
     }
   }
   fs::path dir_;

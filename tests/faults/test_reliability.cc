@@ -231,7 +231,7 @@ TEST_F(Reliability, ARerunLeavesExactlyItsOwnPointFolders) {
 
 TEST_F(Reliability, ResumeRedoesAPointWhoseFitFileChanged) {
   const fs::path src = fs::path(PHRISIM_SOURCE_DIR) / "data" / "ur5" / "experiment_ioc_fit.yaml";
-  if (!fs::exists(src)) GTEST_SKIP() << "no shipped fit file at " << src;
+  ASSERT_TRUE(fs::exists(src)) << "the shipped fit file is missing: " << src;
   const fs::path fit = dir_ / "fit.yaml";
   fs::copy_file(src, fit);
   const fs::path sc =

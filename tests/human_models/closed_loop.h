@@ -2,6 +2,7 @@
 // efforts, plant propagated with the matrix exponential of the augmented system).
 #pragma once
 #include <unsupported/Eigen/MatrixFunctions>
+#include "support/games.h"
 
 #include <functional>
 
@@ -16,17 +17,7 @@ inline Vec v2(double a, double b) {
   return v;
 }
 
-inline Game paper_game(double Ks = 0) {
-  Plant p{Mat::Constant(1, 1, 10), Mat::Constant(1, 1, 25), Mat::Constant(1, 1, Ks)};
-  Weights w;
-  w.Qhh = v2(1, 1e-4).asDiagonal();
-  w.Qhr = Mat::Zero(2, 2);
-  w.Qrh = Mat::Zero(2, 2);
-  w.Qrr = v2(1, 1e-4).asDiagonal();
-  w.Rh = Mat::Constant(1, 1, 5e-4);
-  w.Rr = Mat::Constant(1, 1, 5e-4);
-  return make_game(p, w, v2(1, 0), v2(0.5, 0));
-}
+using support::paper_game;  // one copy, in tests/support/games.h
 
 // 1 DOF with weights the data determine well (a velocity weight that matters).
 inline Plant identifiable_plant_1dof() {

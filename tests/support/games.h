@@ -47,6 +47,16 @@ inline Scenario paper_scenario() {
   return sc;
 }
 
+// The paper's game (Section III-A, math.md "Paper parameters") from paper_scenario(), with the
+// robot's effort weight, its position weight and the plant stiffness as the tests vary them.
+inline Game paper_game(double Rr = 5e-4, double qrr_pos = 1.0, double Ks = 0) {
+  Scenario sc = paper_scenario();
+  sc.weights.Rr(0, 0) = Rr;
+  sc.weights.Qrr(0, 0) = qrr_pos;
+  sc.plant.K(0, 0) = Ks;
+  return make_game(sc.plant, sc.weights, sc.task.ref_h, sc.task.ref_r);
+}
+
 // 6 DOF: x = [p; phi] (m, rad); translational mass 10 kg, rotational inertia 0.5 kg m^2, all
 // matrices fully coupled; the human wants [0.6, 0.1, -0.2] m and a small rotation, the robot
 // [0.3, 0, 0] m and another.
