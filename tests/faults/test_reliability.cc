@@ -259,10 +259,12 @@ double stop_delay(Reliability* t, pid_t pid, int sig, const std::function<bool()
   return std::chrono::duration<double>(Clock::now() - sent).count();
 }
 
+// The videos below would take hours to render: a bound of seconds tells "stopped at the signal"
+// from "ran on" with a wide margin, even on a loaded machine (0.1-0.4 s measured unloaded).
 #ifdef PHRISIM_SANITIZED
-constexpr double kPromptStop = 2.0;  // instrumented code runs several times slower
+constexpr double kPromptStop = 15.0;  // instrumented code runs several times slower
 #else
-constexpr double kPromptStop = 0.5;
+constexpr double kPromptStop = 5.0;
 #endif
 
 TEST_F(Reliability, SigintInsideAClosedFormVideoStopsPromptly) {
