@@ -28,6 +28,17 @@ struct SwitchingSpec {
   double blend = 0.1;        // s
 };
 
+// controller.energy_tank (Ferraguti 2015, Franken 2011; math.md): the robot's effort may inject
+// only the energy the tank holds above `min`; the tank fills with the energy the robot's effort
+// absorbs, up to `max`. J.
+struct EnergyTankSpec {
+  bool written = false;  // true when controller.energy_tank is given
+  bool enabled = false;
+  double initial = 1.0;
+  double max = 2.0;
+  double min = 0.01;
+};
+
 struct ControllerSpec {
   // With switching: the controller active at t = 0 (human leads iff alpha >= threshold).
   ControllerType type = ControllerType::cgt;
@@ -36,6 +47,7 @@ struct ControllerSpec {
   std::vector<std::pair<double, double>> alpha_schedule;  // [[t, alpha], ...]; empty = constant
   ArbitrationSpec arbitration;
   SwitchingSpec switch_spec;
+  EnergyTankSpec energy_tank;
 };
 
 }  // namespace phrisim

@@ -30,9 +30,30 @@ void check_spec(const HumanSpec& s, double dt) {
   if (!(s.rate_limit > 0)) bad("human.rate_limit must be > 0");
   if (s.belief.alpha && !(*s.belief.alpha > 0 && *s.belief.alpha < 1))
     bad("human.belief.alpha must be in (0, 1)");
+  if (!(s.gain_scale > 0) || !std::isfinite(s.gain_scale)) bad("human.gain_scale must be > 0");
+  for (size_t i = 0; i < s.gain_scale_schedule.size(); ++i) {
+    const auto& [t, g] = s.gain_scale_schedule[i];
+    if (!(t >= 0) || !std::isfinite(t) || !(g > 0) || !std::isfinite(g) ||
+        (i > 0 && !(t > s.gain_scale_schedule[i - 1].first)))
+      bad("human.gain_scale schedule: times >= 0 strictly increasing, values > 0");
+  }
+  if (s.arm_mass && (!(*s.arm_mass >= 0) || !std::isfinite(*s.arm_mass)))
+    bad("human.arm_mass must be >= 0");
 }
 
 }  // namespace
+
+double gain_scale_at(const HumanSpec& h, double t) {
+  const auto& sch = h.gain_scale_schedule;
+  if (sch.empty()) return h.gain_scale;
+  if (t <= sch.front().first) return sch.front().second;
+  if (t >= sch.back().first) return sch.back().second;
+  const auto it = std::upper_bound(sch.begin(), sch.end(), t,
+                                   [](double x, const auto& p) { return x < p.first; });
+  const auto& [t1, s1] = *it;
+  const auto& [t0, s0] = *(it - 1);
+  return s0 + (s1 - s0) * (t - t0) / (t1 - t0);
+}
 
 struct Human::Impl {
   HumanSpec spec;
@@ -65,7 +86,8 @@ struct Human::Impl {
   Vec rate_y;
 
   bool sat_on = false;
-  Vec u;  // work
+  bool scale_on = false;  // gain_scale other than 1 or a schedule
+  Vec u;                  // work
 
   explicit Impl(const HumanSpec& sp) : spec(sp), gauss(sp.noise.seed) {}
 
@@ -165,6 +187,7 @@ Human::Human(const HumanSpec& spec, const Game& game, const ControllerGains& rob
   m.rate_y = Vec::Zero(n);
 
   m.sat_on = std::isfinite(spec.saturation);
+  m.scale_on = spec.gain_scale != 1.0 || !spec.gain_scale_schedule.empty();
   m.u = Vec::Zero(n);
 }
 
@@ -184,6 +207,7 @@ Vec Human::effort(const Vec& z_true) {
     const long seen = m.step >= m.delay ? (m.step - m.delay) % slots : 0;
     m.u.noalias() = -m.K * (m.history.col(seen) - m.s);
   }
+  if (m.scale_on) m.u *= gain_scale_at(m.spec, static_cast<double>(m.step) * m.dt);
   if (m.noise_on) {
     const double sd = m.spec.noise.std;
     if (!m.ou) {
@@ -229,11 +253,15 @@ void Human::set_references(const Vec& ref_h, const ControllerGains& robot) {
 bool Human::is_ideal() const {
   const Impl& m = *impl_;
   return m.plays_robot_game() && !m.noise_on && m.delay == 0 && !m.lag_on && !m.rate_on &&
-         !m.sat_on;
+         !m.sat_on && !m.scale_on;
 }
 
 const Mat& Human::law_gain() const { return impl_->K; }
 const Vec& Human::law_setpoint() const { return impl_->s; }
 int Human::delay_steps() const { return impl_->delay; }
+double Human::lag_pole() const { return impl_->lag_a; }
+double Human::gain_scale(double t) const {
+  return impl_->scale_on ? gain_scale_at(impl_->spec, t) : 1.0;
+}
 
 }  // namespace phrisim

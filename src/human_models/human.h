@@ -58,6 +58,10 @@ class Human {
   const Vec& law_setpoint() const;
   // The reaction delay in whole steps: round(delay / dt).
   int delay_steps() const;
+  // The lag filter's pole e^{-dt/lag} (0 without a lag), and the gain scale at time t: the
+  // effort's law is gain_scale(t) * law_gain() (for the stability analysis).
+  double lag_pole() const;
+  double gain_scale(double t) const;
 
  private:
   struct Impl;

@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "common/types.h"
 #include "controllers/game.h"
@@ -32,7 +34,17 @@ struct HumanSpec {
   double saturation = kInf;  // N
   double rate_limit = kInf;  // N/s
   BeliefSpec belief;
+  // The stiffening arm: the law's gain K is multiplied by gain_scale, or by the piecewise linear
+  // schedule [[t, s], ...] (held outside its times) when one is given.
+  double gain_scale = 1.0;
+  std::vector<std::pair<double, double>> gain_scale_schedule;
+  // kg: the hand's mass carried by the handle; the force reaching the handle (and the sensor)
+  // is u_h - arm_mass * a. The engines read it (nullopt = 0).
+  std::optional<double> arm_mass;
 };
+
+// The gain scale at time t (the schedule interpolated linearly, held outside).
+double gain_scale_at(const HumanSpec& h, double t);
 
 // The weights an IOC fit gives the human (model: ioc): they replace the scenario's Qhh and Rh.
 // Read from the fit file by the scenario room (scenario/ioc_fit_file.h); `source` names the

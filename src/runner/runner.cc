@@ -118,10 +118,12 @@ json controller_json(const ControllerGains& g) {
 namespace {
 
 std::unique_ptr<Engine> make_engine(const Scenario& sc, const RunOptions& opt) {
+  const double arm_mass = sc.human.arm_mass.value_or(0.0);
   if (sc.sim.engine == "linear")
-    return std::make_unique<LinearEngine>(sc.plant, sc.task.z0, sc.sim.dt);
+    return arm_mass > 0 ? std::make_unique<LinearEngine>(sc.plant, sc.task.z0, sc.sim.dt, arm_mass)
+                        : std::make_unique<LinearEngine>(sc.plant, sc.task.z0, sc.sim.dt);
   if (sc.sim.engine == "mujoco")
-    return make_mujoco_engine(opt.ur5 ? opt.ur5 : load_ur5_scene(), sc);
+    return make_mujoco_engine(opt.ur5 ? opt.ur5 : load_ur5_scene(), sc, arm_mass);
   throw RunError("unknown engine '" + sc.sim.engine + "'");
 }
 
@@ -172,7 +174,8 @@ Simulation::Simulation(const Scenario& sc, const RunOptions& opt)
     : game(scenario_game(sc)), policy(make_robot_policy(sc, game)), robot(policy->gains()) {
   human = std::make_unique<Human>(sc.human, game, robot, sc.sim.dt, fitted_weights(sc.human));
   engine = make_engine(sc, opt);
-  closed_form = !opt.stepped && policy->fixed() && sc.sim.engine == "linear" && human->is_ideal();
+  closed_form = !opt.stepped && policy->fixed() && sc.sim.engine == "linear" && human->is_ideal() &&
+                !sc.human.arm_mass.value_or(0.0) && !sc.controller.energy_tank.enabled;
 }
 
 LoopResult Simulation::run(const Scenario& sc, const LoopOutputs& out) {

@@ -125,6 +125,14 @@ class EmitVisitor final : public FieldVisitor {
   void number_list(const char* k, std::vector<double>& x, const char*, const Doc&) override {
     put(k, list(x, num));
   }
+  void quiet_number_or_schedule(const char* k, double& x,
+                                std::vector<std::pair<double, double>>& sch, double default_value,
+                                Range, Range, const Doc&) override {
+    if (!sch.empty() || x != default_value) put(k, sch.empty() ? num(x) : schedule(sch, num));
+  }
+  void quiet_boolean(const char* k, bool& x, const Doc&) override {
+    if (x) put(k, "true");
+  }
   void name_list(const char* k, std::vector<std::string>& x, std::initializer_list<const char*>,
                  const Size&, const char*, const Doc&) override {
     put(k, list(x, [](const std::string& a) { return a; }));

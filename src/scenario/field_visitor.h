@@ -124,6 +124,18 @@ class FieldVisitor {
                          std::initializer_list<const char*> names, const Size& size,
                          const char* item, const Doc& doc) = 0;
 
+  // Keys added after the first goldens: like number_or_schedule, boolean and optional_number,
+  // but the resolved YAML leaves them out while they hold their default, so a scenario that
+  // does not write them resolves to the same bytes as before they existed.
+  virtual void quiet_number_or_schedule(const char* key, double& x,
+                                        std::vector<std::pair<double, double>>& schedule,
+                                        double default_value, Range values, Range times,
+                                        const Doc& doc) {
+    (void)default_value;
+    number_or_schedule(key, x, schedule, values, times, "", doc);
+  }
+  virtual void quiet_boolean(const char* key, bool& x, const Doc& doc) { boolean(key, x, doc); }
+
   // A constraint between keys, checked by the loader right here (after the keys above it).
   virtual void check(const std::function<void(const CheckContext&)>& /*fn*/) {}
 };

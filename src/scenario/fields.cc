@@ -112,6 +112,23 @@ void visit_switching(FieldVisitor& v, SwitchingSpec& s) {
   });
 }
 
+void visit_energy_tank(FieldVisitor& v, EnergyTankSpec& t) {
+  v.boolean("enabled", t.enabled, {});
+  v.number("initial", t.initial, Range::nonneg, Inf::no, {"J", "in [min, max]"});
+  v.number("max", t.max, Range::positive, Inf::no, {"J"});
+  v.number("min", t.min, Range::nonneg, Inf::no, {"J", "`< max`"});
+  v.check([&](const CheckContext& k) {
+    if (!(t.min < t.max))
+      k.fail(k.first_of({k.node("min"), k.node("max")}),
+             "controller.energy_tank.min must be < max (got min = " + fmt_double(t.min) +
+                 ", max = " + fmt_double(t.max) + ")");
+    if (!(t.initial >= t.min && t.initial <= t.max))
+      k.fail(k.first_of({k.node("initial"), k.node("min"), k.node("max")}),
+             "controller.energy_tank.initial must be in [min, max] = [" + fmt_double(t.min) + ", " +
+                 fmt_double(t.max) + "] (got " + fmt_double(t.initial) + ")");
+  });
+}
+
 void visit_controller(FieldVisitor& v, ControllerSpec& c) {
   std::string type = c.switching ? "switching" : to_string(c.type);
   v.choice("type", type, {"cgt", "lqr", "ncgt", "switching"},
@@ -128,6 +145,9 @@ void visit_controller(FieldVisitor& v, ControllerSpec& c) {
                      [&] { visit_arbitration(v, c.arbitration, c); });
   v.section("switching", {"", "used when `type: switching`"},
             [&] { visit_switching(v, c.switch_spec); });
+  v.optional_section("energy_tank", c.energy_tank.written,
+                     {"", "a tank around the robot's effort (docs/safety.md)", "absent"},
+                     [&] { visit_energy_tank(v, c.energy_tank); });
   v.check([&](const CheckContext& k) {
     const SwitchingSpec& S = c.switch_spec;
     if (c.switching && S.human_leads == S.robot_leads)
@@ -184,6 +204,14 @@ void visit_human(FieldVisitor& v, HumanSpec& h) {
   v.number("rate_limit", h.rate_limit, Range::positive, Inf::allowed, {"N/s"});
   v.section("belief", {"", "`{}`: the human believes what the robot runs"},
             [&] { visit_belief(v, h.belief); });
+  v.quiet_number_or_schedule("gain_scale", h.gain_scale, h.gain_scale_schedule, 1.0,
+                             Range::positive, Range::nonneg,
+                             {"",
+                              "K_h times this, or a schedule `[[t, s], ...]` (piecewise "
+                              "linear, held outside): a stiffening arm"});
+  v.optional_number(
+      "arm_mass", h.arm_mass, Range::nonneg,
+      {"kg", "the hand's mass on the handle: the sensor measures u_h - arm_mass a", "0"});
 }
 
 void check_steps(const CheckContext& k, const SimSpec& s) {
@@ -269,6 +297,10 @@ void visit_sim(FieldVisitor& v, SimSpec& s, int n) {
 }
 
 void visit_metrics(FieldVisitor& v, MetricsSpec& m, double duration) {
+  v.quiet_boolean("energy", m.energy,
+                  {"",
+                   "power columns P_h, P_r, E_obs (E_tank), summary energy and stability "
+                   "(docs/safety.md)"});
   v.number_list(
       "windows", m.windows, "times in (0, sim.duration]",
       {"s", "each in (0, duration], strictly increasing; costs on each [0, T]", "`[duration]`"});

@@ -24,9 +24,28 @@ LinearEngine::LinearEngine(const Plant& plant, const Vec& z0, double dt)
   Gamma_ = std::move(d.Bd);
 }
 
+namespace {
+Plant with_arm_mass(Plant p, double arm_mass) {
+  p.M += arm_mass * Mat::Identity(p.dof(), p.dof());
+  return p;
+}
+}  // namespace
+
+LinearEngine::LinearEngine(const Plant& plant, const Vec& z0, double dt, double arm_mass)
+    : LinearEngine(arm_mass > 0 ? with_arm_mass(plant, arm_mass) : plant, z0, dt) {
+  arm_mass_ = arm_mass;
+  dt_ = dt;
+}
+
 bool LinearEngine::step(const Vec& u_h, const Vec& u_r) {
-  z_ = Phi_ * z_ + Gamma_ * (u_h + u_r);
-  last_u_h_ = u_h;
+  if (arm_mass_ > 0) {
+    const Vec v0 = z_.tail(n_);
+    z_ = Phi_ * z_ + Gamma_ * (u_h + u_r);
+    last_u_h_ = u_h - arm_mass_ * (z_.tail(n_) - v0) / dt_;
+  } else {
+    z_ = Phi_ * z_ + Gamma_ * (u_h + u_r);
+    last_u_h_ = u_h;
+  }
   if (!z_.allFinite()) {
     reason_ = "the state became NaN or infinite";
     return false;

@@ -9,6 +9,10 @@ namespace phrisim {
 class LinearEngine : public Engine {
  public:
   LinearEngine(const Plant& plant, const Vec& z0, double dt);
+  // With the human's hand of `arm_mass` kg on the handle (human.arm_mass): the handle then
+  // moves as (M + arm_mass I) a + D v + K dx = u_h + u_r, and f_meas is the force reaching it,
+  // u_h - arm_mass * a with a the step's mean acceleration (v_{k+1} - v_k) / dt.
+  LinearEngine(const Plant& plant, const Vec& z0, double dt, double arm_mass);
 
   int dof() const override { return n_; }
   Vec z() const override { return z_; }
@@ -21,6 +25,7 @@ class LinearEngine : public Engine {
   Mat Phi_, Gamma_;
   Vec z_, last_u_h_;
   std::string reason_;
+  double arm_mass_ = 0, dt_ = 0;
 };
 
 // exp(F h) for the augmented systems used by the engine, the loop and the metrics.

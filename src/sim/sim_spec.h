@@ -57,6 +57,7 @@ struct SimSpec {
 
 struct MetricsSpec {
   std::vector<double> windows;  // cost windows [0, T]; default {duration}
+  bool energy = false;          // power columns, summary.energy and summary.stability
 };
 
 // Everything the engines and the step loop need. Scenario derives from it, so a Scenario is

@@ -266,6 +266,9 @@ void MujocoEngine::read_force() {
   const Eigen::Vector3d alpha(d->cacc + 6 * b), a_c(d->cacc + 6 * b + 3);
   const Eigen::Vector3d acc = a_c + alpha.cross(r) + omega.cross(v_c + omega.cross(r));
   const Eigen::Vector3d f_human = ids_.handle_mass * acc - f_wrist;
+  if (arm_mass_ > 0)
+    acc_ = acc + Eigen::Vector3d(m_->opt.gravity[0], m_->opt.gravity[1],
+                                 m_->opt.gravity[2]);  // cacc carries -g
   // The torque likewise, about the site (= the centre of mass): I alpha + omega x I omega =
   // T_wrist + T_human, with the handle's inertia in the world frame.
   Eigen::Vector3d t_human = Eigen::Vector3d::Zero();
@@ -347,6 +350,7 @@ bool MujocoEngine::step(const Vec& u_h, const Vec& u_r) {
     for (int i = 0; i < n_; ++i) {
       const auto k = static_cast<size_t>(i);
       (rotation_[k] ? xf.tail<3>() : xf.head<3>()) += u_h(i) * axes_[k];
+      if (arm_mass_ > 0 && !rotation_[k]) xf.head<3>() -= arm_mass_ * axes_[k].dot(acc_) * axes_[k];
     }
     // 2. The admittance reference over this step, from the measured force and the robot's effort.
     f_in_ = f_task_ + u_r;
@@ -432,8 +436,10 @@ std::vector<double> MujocoEngine::joint_positions() const {
 }
 
 std::unique_ptr<Engine> make_mujoco_engine(std::shared_ptr<const MujocoScene> scene,
-                                           const SimSetup& sc) {
-  return std::make_unique<MujocoEngine>(std::move(scene), sc);
+                                           const SimSetup& sc, double arm_mass) {
+  auto e = std::make_unique<MujocoEngine>(std::move(scene), sc);
+  e->set_arm_mass(arm_mass);
+  return e;
 }
 
 }  // namespace phrisim

@@ -61,6 +61,10 @@ class MujocoEngine : public Engine {
   int dof() const override { return n_; }
   Vec z() const override { return z_; }
   Vec f_meas() const override { return f_task_; }
+  // human.arm_mass (kg): the human's hand on the handle; its inertia acts on the handle along
+  // the task's translation axes as -arm_mass * a (a the handle's acceleration of the previous
+  // step), so the sensor measures u_h - arm_mass * a. 0 (the default) applies nothing.
+  void set_arm_mass(double kg) { arm_mass_ = kg; }
   bool step(const Vec& u_h, const Vec& u_r) override;
   std::string failure_reason() const override { return failure_; }
   std::vector<std::string> extra_columns() const override;
@@ -115,6 +119,8 @@ class MujocoEngine : public Engine {
 
   // The current state, as read after mj_step1.
   Eigen::Vector3d pos_, vel_, omega_;
+  double arm_mass_ = 0;
+  Eigen::Vector3d acc_ = Eigen::Vector3d::Zero();  // the handle's last acceleration (world)
   Eigen::Matrix3d R_;
   Eigen::Matrix<double, 6, 6> J_;  // handle site: rows linear (world), angular (world)
   Eigen::Matrix<double, 6, 1> q_, qd_, tau_;
@@ -134,6 +140,6 @@ class MujocoEngine : public Engine {
 };
 
 std::unique_ptr<Engine> make_mujoco_engine(std::shared_ptr<const MujocoScene> scene,
-                                           const SimSetup& sc);
+                                           const SimSetup& sc, double arm_mass = 0.0);
 
 }  // namespace phrisim
