@@ -24,6 +24,7 @@
 #include "human_models/ioc.h"
 #include "runner/from_scenario.h"
 #include "runner/runner.h"
+#include "runner/safety.h"
 #include "runner/stop_signals.h"
 #include "scenario/ioc_fit_file.h"
 #include "sim/mujoco/mujoco_scene.h"
@@ -174,6 +175,28 @@ int cmd_gains(const std::string& file, const std::vector<std::string>& sets, boo
     }
     if (sc.has_sweep) std::printf("[%s]\n", p.folder.c_str());
     print_controller_text(c);
+  }
+  if (as_json) std::cout << all.dump(2) << "\n";
+  return 0;
+}
+
+// `stability` prints the analysis of runner/safety.h for each point: JSON, or one line per field.
+int cmd_stability(const std::string& file, const std::vector<std::string>& sets, bool as_json) {
+  const LoadedScenario sc = load_scenario(file, sets);
+  nlohmann::ordered_json all = nlohmann::ordered_json::array();
+  for (const ScenarioPoint& p : sc.points) {
+    const nlohmann::ordered_json r = stability_report(p.scenario);
+    if (as_json) {
+      if (!sc.has_sweep) {
+        std::cout << r.dump(2) << "\n";
+        return 0;
+      }
+      all.push_back({{"folder", p.folder}, {"stability", r}});
+      continue;
+    }
+    if (sc.has_sweep) std::printf("[%s]\n", p.folder.c_str());
+    for (const auto& [key, value] : r.items())
+      std::printf("%s: %s\n", key.c_str(), value.dump().c_str());
   }
   if (as_json) std::cout << all.dump(2) << "\n";
   return 0;
@@ -350,6 +373,12 @@ int dispatch(int argc, char** argv) {
   gains->add_option("--set", sets, "override a key: KEY=VALUE");
   gains->add_flag("--json", as_json, "print JSON");
 
+  auto* stability = app.add_subcommand(
+      "stability", "the sampled loop's spectral radius, max gain scale and passivity check");
+  stability->add_option("scenario", file, "scenario file")->required();
+  stability->add_option("--set", sets, "override a key: KEY=VALUE");
+  stability->add_flag("--json", as_json, "print JSON");
+
   auto* validate = app.add_subcommand("validate", "check scenario files");
   validate->add_option("scenarios", files, "scenario files")->required();
 
@@ -393,6 +422,7 @@ int dispatch(int argc, char** argv) {
   if (merge->parsed()) return cmd_merge(merge_dirs, out, !no_plots);
   if (regress->parsed()) return cmd_regress(files, golden, update, jobs, keep);
   if (gains->parsed()) return cmd_gains(file, sets, as_json);
+  if (stability->parsed()) return cmd_stability(file, sets, as_json);
   if (validate->parsed()) return cmd_validate(files);
   if (ioc->parsed()) return cmd_ioc(file, scenario_for_ioc, out, strict);
   if (render->parsed()) return cmd_render(file, out, sets, snapshot_t, snapshot_png);

@@ -1,0 +1,266 @@
+#include "sim/stability.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <stdexcept>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
+
+#include "sim/linear_engine.h"
+
+namespace phrisim {
+
+namespace {
+
+constexpr double kScaleLo = 1e-3, kScaleHi = 1e6;
+
+double max_abs_eig(const Mat& T) {
+  if (T.rows() == 0) return 0;
+  if (!T.allFinite()) throw std::runtime_error("the sampled loop matrix is not finite");
+  Eigen::EigenSolver<Mat> es(T, false);
+  if (es.info() != Eigen::Success)
+    throw std::runtime_error("the eigenvalues of the sampled loop did not converge");
+  return es.eigenvalues().cwiseAbs().maxCoeff();
+}
+
+// The DOF groups that couple (connected components), each a sorted list of DOF indices.
+std::vector<std::vector<int>> coupled_groups(const SampledLoop& L) {
+  const int n = static_cast<int>(L.B.cols());
+  auto tol = [](const Mat& M) { return 1e-12 * std::max(M.cwiseAbs().maxCoeff(), 1e-300); };
+  const double tA = tol(L.A), tB = tol(L.B), tH = tol(L.K_h), tR = tol(L.K_r);
+  std::vector<int> parent(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) parent[static_cast<size_t>(i)] = i;
+  std::function<int(int)> root = [&](int i) {
+    while (parent[static_cast<size_t>(i)] != i) i = parent[static_cast<size_t>(i)];
+    return i;
+  };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      if (i == j) continue;
+      bool c = false;
+      for (int a : {i, n + i})
+        for (int b : {j, n + j}) c = c || std::abs(L.A(a, b)) > tA;
+      for (int a : {i, n + i}) c = c || std::abs(L.B(a, j)) > tB;
+      for (int b : {j, n + j}) c = c || std::abs(L.K_h(i, b)) > tH || std::abs(L.K_r(i, b)) > tR;
+      if (c) parent[static_cast<size_t>(root(i))] = root(j);
+    }
+  std::vector<std::vector<int>> groups;
+  std::vector<int> index(static_cast<size_t>(n), -1);
+  for (int i = 0; i < n; ++i) {
+    const int r = root(i);
+    if (index[static_cast<size_t>(r)] < 0) {
+      index[static_cast<size_t>(r)] = static_cast<int>(groups.size());
+      groups.emplace_back();
+    }
+    groups[static_cast<size_t>(index[static_cast<size_t>(r)])].push_back(i);
+  }
+  return groups;
+}
+
+SampledLoop restrict_to(const SampledLoop& L, const std::vector<int>& dofs) {
+  const int n = static_cast<int>(L.B.cols()), m = static_cast<int>(dofs.size());
+  std::vector<int> st;
+  for (int i : dofs) st.push_back(i);
+  for (int i : dofs) st.push_back(n + i);
+  SampledLoop r = L;
+  r.A = Mat(2 * m, 2 * m);
+  r.B = Mat(2 * m, m);
+  r.K_h = Mat(m, 2 * m);
+  r.K_r = Mat(m, 2 * m);
+  for (int a = 0; a < 2 * m; ++a) {
+    for (int b = 0; b < 2 * m; ++b) r.A(a, b) = L.A(st[static_cast<size_t>(a)], st[static_cast<size_t>(b)]);
+    for (int j = 0; j < m; ++j) r.B(a, j) = L.B(st[static_cast<size_t>(a)], dofs[static_cast<size_t>(j)]);
+  }
+  for (int i = 0; i < m; ++i)
+    for (int b = 0; b < 2 * m; ++b) {
+      r.K_h(i, b) = L.K_h(dofs[static_cast<size_t>(i)], st[static_cast<size_t>(b)]);
+      r.K_r(i, b) = L.K_r(dofs[static_cast<size_t>(i)], st[static_cast<size_t>(b)]);
+    }
+  return r;
+}
+
+// The precomputed ZOH of one group, so the search does one exponential per group.
+struct Prepared {
+  SampledLoop L;
+  Mat Phi, Gam;
+};
+
+std::vector<Prepared> prepare(const SampledLoop& L) {
+  std::vector<Prepared> out;
+  const auto groups = coupled_groups(L);
+  for (const auto& g : groups) {
+    Prepared p;
+    p.L = groups.size() == 1 ? L : restrict_to(L, g);
+    ZohSystem d = zoh_discretise(p.L.A, p.L.B, p.L.dt);
+    p.Phi = std::move(d.Ad);
+    p.Gam = std::move(d.Bd);
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+Mat stacked(const SampledLoop& L, const Mat& Phi, const Mat& Gam, double s) {
+  const int n = static_cast<int>(L.B.cols()), nz = 2 * n, d = std::max(L.delay_steps, 0);
+  const bool lag = L.lag_pole > 0, sensor = L.sensor_lag;
+  const int ie = nz, iy = nz + n * d, ip = iy + (lag ? n : 0);
+  const int N = ip + (sensor ? n : 0);
+  Mat T = Mat::Zero(N, N);
+  // h_k and u_k as rows over X.
+  Mat H = Mat::Zero(n, N);
+  if (d > 0)
+    H.block(0, ie + n * (d - 1), n, n).setIdentity();
+  else
+    H.leftCols(nz) = -s * L.K_h;
+  Mat U = lag ? Mat((1 - L.lag_pole) * H) : H;
+  if (lag) U.block(0, iy, n, n) += L.lag_pole * Mat::Identity(n, n);
+  Mat F = Mat::Zero(n, N);
+  if (sensor)
+    F.block(0, ip, n, n).setIdentity();
+  else
+    F = U;
+  T.topLeftCorner(nz, nz) = Phi - Gam * L.K_r;
+  T.topRows(nz) += Gam * F;
+  if (d > 0) {
+    T.block(ie, 0, n, nz) = -s * L.K_h;
+    for (int i = 1; i < d; ++i) T.block(ie + n * i, ie + n * (i - 1), n, n).setIdentity();
+  }
+  if (lag) T.middleRows(iy, n) = U;
+  if (sensor) {
+    T.middleRows(ip, n) = L.sensor_gain * U;
+    T.block(ip, ip, n, n) += (1 - L.sensor_gain) * Mat::Identity(n, n);
+  }
+  return T;
+}
+
+double radius(const std::vector<Prepared>& ps, double s) {
+  double r = 0;
+  for (const Prepared& p : ps) r = std::max(r, max_abs_eig(stacked(p.L, p.Phi, p.Gam, s)));
+  return r;
+}
+
+double continuous_abscissa(const SampledLoop& L, double s) {
+  const Mat Acl = L.A - L.B * (s * L.K_h + L.K_r);
+  Eigen::EigenSolver<Mat> es(Acl, false);
+  if (es.info() != Eigen::Success) throw std::runtime_error("eigenvalues did not converge");
+  return es.eigenvalues().real().maxCoeff();
+}
+
+// The smallest s >= 0 with unstable(s): a grid from kScaleLo by sqrt 2, then bisection.
+std::optional<double> first_unstable(const std::function<bool(double)>& unstable) {
+  if (unstable(0.0)) return 0.0;
+  double lo = 0.0;
+  for (double s = kScaleLo; s <= kScaleHi * 1.0000001; s *= std::sqrt(2.0)) {
+    if (unstable(s)) {
+      double hi = s;
+      while (hi - lo > 1e-10 * hi) {
+        const double mid = 0.5 * (lo + hi);
+        (unstable(mid) ? hi : lo) = mid;
+      }
+      return 0.5 * (lo + hi);
+    }
+    lo = s;
+  }
+  return std::nullopt;
+}
+
+void check_loop(const SampledLoop& L) {
+  const auto n = L.B.cols();
+  if (L.A.rows() != 2 * n || L.A.cols() != 2 * n || L.B.rows() != 2 * n ||
+      L.K_h.rows() != n || L.K_h.cols() != 2 * n || L.K_r.rows() != n || L.K_r.cols() != 2 * n)
+    throw std::invalid_argument("stability: the plant and gain sizes do not fit");
+  if (!(L.dt > 0)) throw std::invalid_argument("stability: dt must be > 0");
+}
+
+}  // namespace
+
+Mat sampled_loop_matrix(const SampledLoop& L, double gain_scale) {
+  check_loop(L);
+  const ZohSystem d = zoh_discretise(L.A, L.B, L.dt);
+  return stacked(L, d.Ad, d.Bd, gain_scale);
+}
+
+double sampled_spectral_radius(const SampledLoop& L, double gain_scale) {
+  check_loop(L);
+  return radius(prepare(L), gain_scale);
+}
+
+std::optional<double> max_gain_scale_sampled(const SampledLoop& L) {
+  check_loop(L);
+  const auto ps = prepare(L);
+  return first_unstable([&](double s) { return radius(ps, s) >= 1.0; });
+}
+
+Eigen::VectorXcd continuous_eigenvalues(const SampledLoop& L, double gain_scale) {
+  check_loop(L);
+  Eigen::EigenSolver<Mat> es(L.A - L.B * (gain_scale * L.K_h + L.K_r), false);
+  return es.eigenvalues();
+}
+
+std::optional<double> max_gain_scale_continuous(const SampledLoop& L) {
+  check_loop(L);
+  return first_unstable([&](double s) { return continuous_abscissa(L, s) >= 0.0; });
+}
+
+double hermitian_part_min(const Mat& A, const Mat& B, const Mat& K_r, double omega) {
+  using CMat = Eigen::MatrixXcd;
+  const auto nz = A.rows(), n = B.cols();
+  CMat Mw = -(A - B * K_r).cast<std::complex<double>>();
+  Mw.diagonal().array() += std::complex<double>(0, omega);
+  const CMat X = Mw.partialPivLu().solve(B.cast<std::complex<double>>());
+  const CMat G = X.bottomRows(n);  // C = [0 I]
+  (void)nz;
+  const CMat He = 0.5 * (G + G.adjoint());
+  Eigen::SelfAdjointEigenSolver<CMat> es(He, Eigen::EigenvaluesOnly);
+  return es.eigenvalues().minCoeff();
+}
+
+PositiveRealResult positive_real_check(const Mat& A, const Mat& B, const Mat& K_r, double w_lo,
+                                       double w_hi) {
+  PositiveRealResult r;
+  Eigen::EigenSolver<Mat> es(A - B * K_r, false);
+  r.stable = es.eigenvalues().real().maxCoeff() < 0;
+  constexpr int kGrid = 400;
+  const double l0 = std::log(w_lo), l1 = std::log(w_hi);
+  auto f = [&](double lw) { return hermitian_part_min(A, B, K_r, std::exp(lw)); };
+  int best = 0;
+  r.min_re = f(l0);
+  for (int i = 1; i < kGrid; ++i) {
+    const double v = f(l0 + (l1 - l0) * i / (kGrid - 1));
+    if (v < r.min_re) {
+      r.min_re = v;
+      best = i;
+    }
+  }
+  // Golden-section search on the bracket around the best grid point.
+  const double h = (l1 - l0) / (kGrid - 1);
+  double a = l0 + h * std::max(best - 1, 0), b = l0 + h * std::min(best + 1, kGrid - 1);
+  const double g = (std::sqrt(5.0) - 1) / 2;
+  double c = b - g * (b - a), d = a + g * (b - a), fc = f(c), fd = f(d);
+  for (int it = 0; it < 60; ++it) {
+    if (fc < fd) {
+      b = d;
+      d = c;
+      fd = fc;
+      c = b - g * (b - a);
+      fc = f(c);
+    } else {
+      a = c;
+      c = d;
+      fc = fd;
+      d = a + g * (b - a);
+      fd = f(d);
+    }
+  }
+  const double lw = fc < fd ? c : d, v = std::min(fc, fd);
+  if (v < r.min_re) {
+    r.min_re = v;
+    r.omega = std::exp(lw);
+  } else {
+    r.omega = std::exp(l0 + h * best);
+  }
+  return r;
+}
+
+}  // namespace phrisim
