@@ -324,7 +324,8 @@ void write_report(const fs::path& root, const std::vector<FileRecord>& files,
       const PointRecord& p = f.points[i];
       md += "| " + md_cell(p.folder.empty() ? f.name : p.folder) + " |";
       for (const auto& kv : p.sweep_values) md += " " + md_cell(kv.second) + " |";
-      md += o->ok ? " ok |" : " **failed** |";
+      const bool diverged = o->summary.contains("status") && o->summary["status"] == "diverged";
+      md += o->ok ? " ok |" : diverged ? " **diverged** |" : " **failed** |";
       for (const std::string& w : windows) {
         const json* c = o->summary.contains("costs") && o->summary["costs"].contains(w)
                             ? &o->summary["costs"][w]

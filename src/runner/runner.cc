@@ -10,10 +10,13 @@
 #include "common/bounded_read.h"
 #include "common/error.h"
 #include "common/numfmt.h"
+#include "controllers/energy_tank.h"
 #include "human_models/human.h"
 #include "render/video_recorder.h"
 #include "runner/from_scenario.h"
 #include "runner/output_dir.h"
+#include "runner/safety.h"
+#include "sim/energy.h"
 #include "sim/linear_engine.h"
 #include "sim/loop.h"
 #include "sim/mujoco/mujoco_engine.h"
@@ -133,6 +136,39 @@ double peak_rss_mb() {
   return static_cast<double>(ru.ru_maxrss) / 1024.0;
 }
 
+// The plant the engine steps (human.arm_mass added to M on the linear engine; the UR5's
+// admittance has the scenario's plant).
+Plant engine_plant(const Scenario& sc) {
+  Plant p = sc.plant;
+  const double m = sc.human.arm_mass.value_or(0.0);
+  if (sc.sim.engine == "linear" && m > 0) p.M += m * Mat::Identity(p.dof(), p.dof());
+  return p;
+}
+
+}  // namespace
+
+static json energy_json(const Scenario& sc, const Simulation& sim, const EnergyMonitor& mon,
+                        const LoopResult& r) {
+  const EnergyTotals e =
+      sim.closed_form ? closed_form_energy(sim.game, engine_plant(sc), r.closed_form_segments,
+                                           r.t_end, r.metrics.final_state)
+                      : mon.totals(r.metrics.final_state);
+  json j = {{"E_h", e.E_h},
+            {"E_r", e.E_r},
+            {"E_dissipated", e.E_dissipated},
+            {"dE_kinetic", e.dE_kinetic},
+            {"dE_potential", e.dE_potential},
+            {"balance_error", e.balance_error()},
+            {"E_obs_min", mon.E_obs_min()}};
+  if (mon.has_tank()) {
+    j["E_tank_min"] = mon.E_tank_min();
+    j["tank_limited_steps"] = sim.tank->limited_steps();
+  }
+  return j;
+}
+
+namespace {
+
 json costs_json(const RunMetrics& m) {
   json costs = json::object();
   for (const WindowMetrics& w : m.windows)
@@ -173,6 +209,12 @@ Vec shared_reference(const ControllerGains& g) {
 Simulation::Simulation(const Scenario& sc, const RunOptions& opt)
     : game(scenario_game(sc)), policy(make_robot_policy(sc, game)), robot(policy->gains()) {
   human = std::make_unique<Human>(sc.human, game, robot, sc.sim.dt, fitted_weights(sc.human));
+  if (sc.controller.energy_tank.enabled) {
+    auto t =
+        std::make_unique<EnergyTankPolicy>(std::move(policy), sc.controller.energy_tank, sc.sim.dt);
+    tank = t.get();
+    policy = std::move(t);
+  }
   engine = make_engine(sc, opt);
   closed_form = !opt.stepped && policy->fixed() && sc.sim.engine == "linear" && human->is_ideal() &&
                 !sc.human.arm_mass.value_or(0.0) && !sc.controller.energy_tank.enabled;
@@ -231,9 +273,21 @@ PointOutcome simulate_point(const ScenarioPoint& point, const RunOptions& opt,
     cols.alpha_active = uses_arbitration(sc);
     cols.ref_h = !sc.task.ref_h_schedule.empty();
     cols.engine_extras = sim.engine->extra_columns();
+    std::unique_ptr<EnergyMonitor> energy;
+    if (sc.metrics.energy) {
+      cols.energy = true;
+      cols.safety = {"E_obs"};
+      if (sim.tank) cols.safety.push_back("E_tank");
+      energy = std::make_unique<EnergyMonitor>(engine_plant(sc),
+                                               sim.closed_form ? sc.output_dt() : sc.sim.dt,
+                                               sc.sim.engine == "mujoco");
+      if (sim.tank) energy->report_tank(sim.tank->level());
+      summary["stability"] = stability_summary(sc, sim.robot.K_r, *sim.human);
+    }
     const std::unique_ptr<TrajectorySink> traj = open_trajectory(cols);
     std::unique_ptr<VideoRecorder> video;
     LoopOutputs out;
+    out.monitor = energy.get();
     // The loop stops on a signal (opt.stop) or, with -1, once the trajectory cannot be written
     // any more (a full disk would otherwise be found out only at the end of a long run).
     std::atomic<int> stop{0};
@@ -260,8 +314,13 @@ PointOutcome simulate_point(const ScenarioPoint& point, const RunOptions& opt,
     t_reached = r.t_end;
     traj->close();
     if (video) as_io_failure([&] { video->finish(); });
-    summary["status"] = r.ok ? "ok" : r.interrupted ? "interrupted" : "failed";
+    summary["status"] = r.ok            ? "ok"
+                        : r.interrupted ? "interrupted"
+                        : r.diverged    ? "diverged"
+                                        : "failed";
     if (!r.ok) summary["reason"] = r.reason;
+    if (r.diverged)  // when |z| passed kDivergenceBound (the rows stop one step before)
+      summary["t_diverged"] = r.t_end + (sim.closed_form ? sc.output_dt() : sc.sim.dt);
     summary["solution"] = sim.closed_form ? "closed_form" : "stepped";
     if (r.ok) {  // the metrics of a run that stopped early would describe a different run
       summary["costs"] = costs_json(r.metrics);
@@ -271,6 +330,7 @@ PointOutcome simulate_point(const ScenarioPoint& point, const RunOptions& opt,
       summary["final_state"] = vector_json(r.metrics.final_state);
     }
     summary["t_end"] = r.t_end;
+    if (energy && r.ok) summary["energy"] = energy_json(sc, sim, *energy, r);
     if (uses_arbitration(sc)) {
       json sw = json::array();
       for (const SwitchEvent& e : sim.policy->switches())
@@ -340,7 +400,9 @@ void write_index(const LoadedScenario& file, const std::vector<PointOutcome>& ou
     const PointOutcome& o = outcomes[i];
     csv += quoted(o.folder);
     for (const auto& kv : file.points[i].sweep_values) csv += "," + quoted(kv.second);
-    csv += o.ok ? ",ok" : o.interrupted ? ",interrupted" : ",failed";
+    // A diverged point is a failed one (batch counts it so) whose status says why.
+    const bool diverged = o.summary.contains("status") && o.summary["status"] == "diverged";
+    csv += o.ok ? ",ok" : o.interrupted ? ",interrupted" : diverged ? ",diverged" : ",failed";
     for (const std::string& w : windows) {
       const json* c = o.summary.contains("costs") && o.summary["costs"].contains(w)
                           ? &o.summary["costs"][w]

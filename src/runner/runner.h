@@ -64,6 +64,7 @@ struct Simulation {
   std::unique_ptr<Engine> engine;
   std::unique_ptr<Human> human;
   bool closed_form = false;  // run() solves the loop in closed form (else it steps)
+  const class EnergyTankPolicy* tank = nullptr;  // controller.energy_tank (policy wraps it)
 
   // Throws RunError when the gains or the human's game cannot be solved.
   Simulation(const Scenario& sc, const RunOptions& opt);

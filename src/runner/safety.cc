@@ -25,9 +25,9 @@ SampledLoop scenario_sampled_loop(const Scenario& sc, const Mat& K_r, const Huma
   L.delay_steps = human.delay_steps();
   L.lag_pole = human.lag_pole();
   L.sensor_lag = sc.sim.engine == "mujoco";
-  L.sensor_gain =
-      L.sensor_lag && sc.sim.sensor.filter_tau > 0 ? -std::expm1(-sc.sim.dt / sc.sim.sensor.filter_tau)
-                                                   : 1.0;
+  L.sensor_gain = L.sensor_lag && sc.sim.sensor.filter_tau > 0
+                      ? -std::expm1(-sc.sim.dt / sc.sim.sensor.filter_tau)
+                      : 1.0;
   return L;
 }
 
@@ -64,8 +64,10 @@ json stability_report(const Scenario& sc) {
     // Up to the sampled loop's Nyquist frequency pi / dt.
     const PositiveRealResult pr =
         positive_real_check(L.A, L.B, robot.K_r, 1e-3, std::numbers::pi / sc.sim.dt);
-    r["positive_real"] = {
-        {"min_re", pr.min_re}, {"omega", pr.omega}, {"passive", pr.passive()}, {"stable", pr.stable}};
+    r["positive_real"] = {{"min_re", pr.min_re},
+                          {"omega", pr.omega},
+                          {"passive", pr.passive()},
+                          {"stable", pr.stable}};
   } catch (const std::exception& e) {
     throw RunError(std::string("stability analysis: ") + e.what());
   }

@@ -26,6 +26,8 @@ class Engine {
   // divergence, workspace or joint limit); failure_reason() then says why.
   virtual bool step(const Vec& u_h, const Vec& u_r) = 0;
   virtual std::string failure_reason() const { return {}; }
+  // True when the failure was the state's divergence (|z| > kDivergenceBound, NaN).
+  virtual bool diverged() const { return false; }
 
   // Engine-specific columns appended to trajectory.csv (e.g. q_1..q_6, f_meas_1) and their
   // values at the current time, in the same order.

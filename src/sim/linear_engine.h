@@ -19,6 +19,7 @@ class LinearEngine : public Engine {
   Vec f_meas() const override { return last_u_h_; }
   bool step(const Vec& u_h, const Vec& u_r) override;
   std::string failure_reason() const override { return reason_; }
+  bool diverged() const override { return !reason_.empty(); }
 
  private:
   int n_;

@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "common/error.h"
+#include "sim/energy.h"
 #include "sim/linear_engine.h"
 
 namespace phrisim {
@@ -136,6 +137,7 @@ bool Stepper::advance(const Vec& u_r) {
     engine_.extra_values(s.extras);
   }
   if (is_frame) set_shared_ref(s, robot_.gains());
+  if (out_.monitor) out_.monitor->row(s);
   if (is_output) {
     positions_.append(s.z.data());
     if (out_.on_output) out_.on_output(s);
@@ -155,8 +157,10 @@ bool Stepper::advance(const Vec& u_r) {
     return false;
   }
   last_J_r_ = costs_.add_step(k, s.z, s.u_h, s.u_r, s.u_h_nominal).J_r;
+  if (out_.monitor) out_.monitor->step(s);
   if (!engine_.step(s.u_h, s.u_r)) {
     result_.ok = false;
+    result_.diverged = engine_.diverged();
     result_.reason =
         engine_.failure_reason() + " (at t = " + std::to_string(s.t + sc_.sim.dt) + ")";
     return false;
@@ -269,11 +273,14 @@ LoopResult run_closed_form(const SimSetup& sc, const Game& game, const Controlle
     fill(static_cast<double>(j) * out_dt, v, segs[cur]);
     if (!s.z.allFinite() || s.z.cwiseAbs().maxCoeff() > kDivergenceBound) {
       result.ok = false;
+      result.diverged = true;
       result.reason = "diverged: |z| exceeded 1e6 at t = " + std::to_string(s.t);
       break;
     }
     positions.append(s.z.data());
+    if (out.monitor) out.monitor->row(s);
     if (out.on_output) out.on_output(s);
+    if (out.monitor) out.monitor->step(s);
     result.t_end = s.t;
     if (j < samples && stop_requested(out, s.t, result)) break;
   }
@@ -295,6 +302,7 @@ LoopResult run_closed_form(const SimSetup& sc, const Game& game, const Controlle
     cost_segs.push_back(
         {sg.t0, sg.v0.head(nz), sg.ref_h, sg.K_h, sg.robot.K_r, sg.s_h, sg.robot.s_r});
   result.metrics.windows = closed_form_costs(game, cost_segs, sc.metrics.windows);
+  if (out.monitor) result.closed_form_segments = cost_segs;
   result.metrics.E_u = 0.0;  // the ideal human's effort is its nominal effort
   finish_metrics(result, positions, out_dt, z_last);
   if (!result.ok) result.metrics.final_state = z_last;

@@ -15,6 +15,10 @@
 #include "sim/sim_spec.h"
 
 namespace phrisim {
+class StepMonitor;  // sim/energy.h
+}
+
+namespace phrisim {
 
 using SampleSink = std::function<void(const Sample&)>;
 
@@ -25,6 +29,9 @@ struct LoopOutputs {
   // When set and non-zero (a signal number), the loop stops at the next step: ok = false,
   // interrupted = true. Checked once per step (a relaxed atomic load).
   const std::atomic<int>* stop = nullptr;
+  // metrics.energy: told every row before it is recorded and every step before the engine
+  // advances (closed form: every output sample).
+  StepMonitor* monitor = nullptr;
 };
 
 struct LoopResult {
@@ -33,6 +40,9 @@ struct LoopResult {
   std::string reason;        // why the run stopped early
   double t_end = 0;          // time of the last recorded state
   RunMetrics metrics;
+  // The state left kDivergenceBound (or became NaN): `reason` says when (status `diverged`).
+  bool diverged = false;
+  std::vector<AffineSegment> closed_form_segments;  // run_closed_form's pieces (energy)
 };
 
 // Number of steps of length dt in `duration`; throws InputError when it is not a whole number.

@@ -70,8 +70,10 @@ SampledLoop restrict_to(const SampledLoop& L, const std::vector<int>& dofs) {
   r.K_h = Mat(m, 2 * m);
   r.K_r = Mat(m, 2 * m);
   for (int a = 0; a < 2 * m; ++a) {
-    for (int b = 0; b < 2 * m; ++b) r.A(a, b) = L.A(st[static_cast<size_t>(a)], st[static_cast<size_t>(b)]);
-    for (int j = 0; j < m; ++j) r.B(a, j) = L.B(st[static_cast<size_t>(a)], dofs[static_cast<size_t>(j)]);
+    for (int b = 0; b < 2 * m; ++b)
+      r.A(a, b) = L.A(st[static_cast<size_t>(a)], st[static_cast<size_t>(b)]);
+    for (int j = 0; j < m; ++j)
+      r.B(a, j) = L.B(st[static_cast<size_t>(a)], dofs[static_cast<size_t>(j)]);
   }
   for (int i = 0; i < m; ++i)
     for (int b = 0; b < 2 * m; ++b) {
@@ -167,8 +169,8 @@ std::optional<double> first_unstable(const std::function<bool(double)>& unstable
 
 void check_loop(const SampledLoop& L) {
   const auto n = L.B.cols();
-  if (L.A.rows() != 2 * n || L.A.cols() != 2 * n || L.B.rows() != 2 * n ||
-      L.K_h.rows() != n || L.K_h.cols() != 2 * n || L.K_r.rows() != n || L.K_r.cols() != 2 * n)
+  if (L.A.rows() != 2 * n || L.A.cols() != 2 * n || L.B.rows() != 2 * n || L.K_h.rows() != n ||
+      L.K_h.cols() != 2 * n || L.K_r.rows() != n || L.K_r.cols() != 2 * n)
     throw std::invalid_argument("stability: the plant and gain sizes do not fit");
   if (!(L.dt > 0)) throw std::invalid_argument("stability: dt must be > 0");
 }

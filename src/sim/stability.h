@@ -20,8 +20,8 @@
 namespace phrisim {
 
 struct SampledLoop {
-  Mat A, B;        // the plant the loop steps (2n x 2n, 2n x n; with human.arm_mass)
-  Mat K_h, K_r;    // the human's law gain (unscaled) and the robot's gain (n x 2n)
+  Mat A, B;      // the plant the loop steps (2n x 2n, 2n x n; with human.arm_mass)
+  Mat K_h, K_r;  // the human's law gain (unscaled) and the robot's gain (n x 2n)
   double dt = 0.001;
   int delay_steps = 0;
   double lag_pole = 0;       // e^{-dt/lag}; 0 = no lag

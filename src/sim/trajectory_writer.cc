@@ -36,6 +36,11 @@ TrajectoryLayout::TrajectoryLayout(const TrajectoryColumns& cols) : cols_(cols) 
     header_.push_back(cols.engine_extras[i]);
     extra_index_.push_back(static_cast<int>(i));
   }
+  if (cols.energy) {
+    header_.push_back("P_h");
+    header_.push_back("P_r");
+    for (const std::string& name : cols.safety) header_.push_back(name);
+  }
 }
 
 void TrajectoryLayout::append_row(const Sample& s, std::vector<double>& row) const {
@@ -56,6 +61,13 @@ void TrajectoryLayout::append_row(const Sample& s, std::vector<double>& row) con
   if (cols_.ref_h) vec(s.ref_h, 2 * n);
   for (int i : extra_index_)
     row.push_back(static_cast<size_t>(i) < s.extras.size() ? s.extras[i] : 0.0);
+  if (cols_.energy) {
+    const auto v = s.z.tail(n);
+    row.push_back(s.u_h.dot(v));
+    row.push_back(s.u_r.dot(v));
+    for (size_t i = 0; i < cols_.safety.size(); ++i)
+      row.push_back(i < s.safety.size() ? s.safety[i] : 0.0);
+  }
 }
 
 TrajectoryWriter::TrajectoryWriter(const fs::path& path, const TrajectoryColumns& cols)

@@ -24,6 +24,9 @@ struct TrajectoryColumns {
   bool alpha_active = false;               // `alpha`, `active` columns (arbitration/switching)
   std::vector<std::string> engine_extras;  // Engine::extra_columns()
   bool ref_h = false;                      // `refh_1..refh_2n` (task.ref_h_schedule given)
+  // metrics.energy: `P_h`, `P_r` and these names, their values from Sample::safety (last).
+  bool energy = false;
+  std::vector<std::string> safety;
 };
 
 // The columns of trajectory.csv and a sample's values in that order (the file and the
