@@ -64,8 +64,9 @@ TEST(ScenarioFields, EveryLeafIsWrittenAndReadBack) {
   const std::string text =
       "plant: {dof: 1}\n"
       "task: {ref_h_schedule: [[1, [2, 0]]]}\n"
-      "controller: {alpha: 0.4, arbitration: {gain: 0.03}}\n"
-      "human: {belief: {type: lqr, alpha: 0.3}}\n"
+      "controller: {alpha: 0.4, arbitration: {gain: 0.03}, energy_tank: {enabled: true}}\n"
+      "human: {belief: {type: lqr, alpha: 0.3}, gain_scale: [[0, 1], [5, 2]], arm_mass: 1}\n"
+      "metrics: {energy: true}\n"
       "video: {force_scale: 25}\n";
   const LoadedScenario l = load_scenario_text(text, "every_leaf.yaml");
   const std::string& y = l.points.at(0).resolved_yaml();
