@@ -1,0 +1,300 @@
+// Interaction safety (issue 16, docs/safety.md): the energy balance against physics, E_h
+// against trapezoid integration of the trajectory, the analytic gain-scale boundary against
+// simulation, the spectral radius against a loop matrix built here by hand in another layout,
+// the math.md worked example, the energy tank's bounds, and the positive-real check against a
+// dense sweep of a closed-form transfer function.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+#include <memory>
+#include <string>
+
+#include <Eigen/Eigenvalues>
+#include <nlohmann/json.hpp>
+
+#include "runner/runner.h"
+#include "runner/safety.h"
+#include "scenario/loader.h"
+#include "sim/linear_engine.h"
+#include "sim/stability.h"
+#include "sim/trajectory_table.h"
+
+namespace phrisim {
+namespace {
+
+const std::string kBase =
+    std::string("extends: ") + PHRISIM_SOURCE_DIR + "/scenarios/paper/base.yaml\n";
+
+struct Outcome {
+  nlohmann::ordered_json summary;
+  std::unique_ptr<TrajectoryTable> table;
+  const std::vector<double>& col(const std::string& name) const {
+    const auto& h = table->header();
+    for (size_t j = 0; j < h.size(); ++j)
+      if (h[j] == name) return table->column(j);
+    throw std::runtime_error("no column " + name);
+  }
+};
+
+// Forwards to a table the caller keeps (simulate_point destroys its sink).
+class Forward : public TrajectorySink {
+ public:
+  explicit Forward(TrajectoryTable* t) : t_(t) {}
+  void write(const Sample& s) override { t_->write(s); }
+
+ private:
+  TrajectoryTable* t_;
+};
+
+Outcome run(const std::vector<std::string>& sets, bool stepped = false) {
+  const LoadedScenario l =
+      load_scenario_text(kBase, std::string(PHRISIM_SOURCE_DIR) + "/tests/inline.yaml", sets);
+  RunOptions opt;
+  opt.stepped = stepped;
+  Outcome r;
+  const PointOutcome o = simulate_point(l.points.at(0), opt,
+                                        [&](const TrajectoryColumns& c) {
+                                          r.table = std::make_unique<TrajectoryTable>(c);
+                                          return std::make_unique<Forward>(r.table.get());
+                                        },
+                                        {});
+  r.summary = o.summary;
+  return r;
+}
+
+Scenario load(const std::vector<std::string>& sets) {
+  return load_scenario_text(kBase, std::string(PHRISIM_SOURCE_DIR) + "/tests/inline.yaml", sets)
+      .points.at(0)
+      .scenario;
+}
+
+double trapezoid(const std::vector<double>& t, const std::vector<double>& a,
+                 const std::vector<double>& b) {
+  double s = 0;
+  for (size_t i = 1; i < t.size(); ++i)
+    s += 0.5 * (t[i] - t[i - 1]) * (a[i] * b[i] + a[i - 1] * b[i - 1]);
+  return s;
+}
+
+TEST(Energy, ClosedFormBalanceAndTrapezoid) {
+  const Outcome r = run({"metrics.energy=true"});
+  ASSERT_EQ(r.summary["status"], "ok");
+  ASSERT_EQ(r.summary["solution"], "closed_form");
+  const auto& e = r.summary["energy"];
+  const double Eh = e["E_h"], Er = e["E_r"], Ed = e["E_dissipated"], dK = e["dE_kinetic"];
+  // Physics: the work of both efforts is stored or dissipated by the damper (K = 0 here).
+  EXPECT_LT(std::abs(Eh + Er - dK - Ed), 1e-9 * (std::abs(Eh) + std::abs(Er)));
+  EXPECT_LT(std::abs(e["balance_error"].get<double>()), 1e-9);
+  EXPECT_GT(Ed, 0);
+  // E_h is the integral of uh_1 * v_1 (trapezoid of the 1 ms rows).
+  const double trap = trapezoid(r.col("t"), r.col("uh_1"), r.col("v_1"));
+  EXPECT_NEAR(Eh, trap, 1e-4 * std::abs(Eh));
+  EXPECT_NEAR(Er, trapezoid(r.col("t"), r.col("ur_1"), r.col("v_1")), 1e-4 * std::abs(Er));
+  // The power columns are the products.
+  for (size_t i = 0; i < r.table->rows(); i += 997)
+    EXPECT_EQ(r.col("P_h")[i], r.col("uh_1")[i] * r.col("v_1")[i]);
+}
+
+TEST(Energy, SteppedBalanceWithDelayArmMassAndStiffness) {
+  const Outcome r = run({"metrics.energy=true", "human.delay=0.02", "human.arm_mass=2",
+                         "plant.K=30", "human.noise.std=1", "human.lag=0.01"});
+  ASSERT_EQ(r.summary["status"], "ok");
+  ASSERT_EQ(r.summary["solution"], "stepped");
+  const auto& e = r.summary["energy"];
+  EXPECT_LT(std::abs(e["balance_error"].get<double>()), 1e-6);
+  // Independent: the work of the held efforts is u_k (x_{k+1} - x_k), summed from the rows.
+  const auto &x = r.col("x_1"), &uh = r.col("uh_1"), &v = r.col("v_1");
+  double W = 0;
+  for (size_t k = 0; k + 1 < x.size(); ++k) W += uh[k] * (x[k + 1] - x[k]);
+  EXPECT_NEAR(e["E_h"].get<double>(), W, 1e-9 * std::abs(W));
+  // Stored energy with the arm's mass: (10 + 2) v^2 / 2 + 30 x^2 / 2.
+  const double xe = x.back(), ve = v.back();
+  EXPECT_NEAR(e["dE_kinetic"].get<double>(), 0.5 * 12 * ve * ve, 1e-12);
+  EXPECT_NEAR(e["dE_potential"].get<double>(), 0.5 * 30 * xe * xe, 1e-9);
+  // The sensor measures u_h - m_a a: with a = (v_{k+1} - v_k) / dt.
+  const auto& f = r.col("f_meas_1");
+  for (size_t k = 1; k < 2000; k += 111)
+    EXPECT_NEAR(f[k], uh[k - 1] - 2 * (v[k] - v[k - 1]) / 1e-3, 1e-9 * (1 + std::abs(f[k])));
+}
+
+TEST(Energy, OffByDefaultLeavesOutputsAlone) {
+  const Outcome a = run({}), b = run({"metrics.energy=false"});
+  EXPECT_EQ(a.table->header(), b.table->header());
+  EXPECT_FALSE(a.summary.contains("energy"));
+  EXPECT_FALSE(a.summary.contains("stability"));
+}
+
+// The stacked loop built here in the state-delay layout [z_k; z_{k-1}; ...; z_{k-d}] (math.md),
+// for a 1-DOF plant, linear engine, no lag.
+double hand_radius(const Mat& Phi, const Mat& Gam, const Mat& Kh, const Mat& Kr, int d) {
+  const int N = 2 * (d + 1);
+  Mat T = Mat::Zero(N, N);
+  T.topLeftCorner(2, 2) = Phi - Gam * Kr;
+  T.block(0, 2 * d, 2, 2) += -Gam * Kh;
+  for (int i = 1; i <= d; ++i) T.block(2 * i, 2 * (i - 1), 2, 2).setIdentity();
+  Eigen::EigenSolver<Mat> es(T, false);
+  return es.eigenvalues().cwiseAbs().maxCoeff();
+}
+
+TEST(Stability, SpectralRadiusMatchesHandBuiltStateDelayLoop) {
+  for (const char* type : {"cgt", "lqr", "ncgt"})
+    for (int d : {0, 1, 7, 50}) {
+      const Scenario sc =
+          load({std::string("controller.type=") + type, "human.delay=" + std::to_string(d * 1e-3)});
+      const Game g = scenario_game(sc);
+      const ControllerGains robot = solve_scenario_gains(sc, g);
+      const Human human(sc.human, g, robot, sc.sim.dt);
+      const SampledLoop L = scenario_sampled_loop(sc, robot.K_r, human);
+      const ZohSystem z = zoh_discretise(L.A, L.B, 1e-3);
+      for (double s : {1.0, 10.0, 40.0}) {
+        const double mine = sampled_spectral_radius(L, s);
+        const double hand = hand_radius(z.Ad, z.Bd, s * human.law_gain(), robot.K_r, d);
+        EXPECT_NEAR(mine, hand, 1e-9) << type << " d=" << d << " s=" << s;
+      }
+    }
+}
+
+TEST(Stability, WorkedExampleOfMathMd) {
+  // Paper plant, LQR for both (alpha 0.5), dt 1 ms, 50 ms delay: the boundary is s ~ 30.0.
+  const Scenario sc = load({"controller.type=lqr", "human.delay=0.05"});
+  const nlohmann::ordered_json r = stability_report(sc);
+  ASSERT_TRUE(r["max_gain_scale"].is_number());
+  EXPECT_NEAR(r["max_gain_scale"].get<double>(), 30.0, 0.05);
+  EXPECT_TRUE(r["max_gain_scale_continuous"].is_null());  // no delay: any stiffness is stable
+}
+
+// The analytic boundary is the simulated one: 0.95 s* stays bounded for 60 s, 1.05 s* diverges
+// (status diverged, exit 1 in the CLI). Growth at 1.05 s* is slow without a delay (the
+// boundary then comes from the 1 ms sampling), so the run is long enough to leave 1e6.
+TEST(Stability, MaxGainScaleIsTheSimulatedBoundary) {
+  for (const char* type : {"cgt", "lqr", "ncgt"})
+    for (const char* delay : {"0", "0.05"}) {
+      const std::vector<std::string> base = {std::string("controller.type=") + type,
+                                             std::string("human.delay=") + delay, "sim.duration=60",
+                                             "metrics.windows=[60]", "sim.output_dt=0.1"};
+      const nlohmann::ordered_json rep = stability_report(load(base));
+      ASSERT_TRUE(rep["max_gain_scale"].is_number()) << type << " " << delay;
+      const double s = rep["max_gain_scale"];
+      for (double f : {0.95, 1.05}) {
+        std::vector<std::string> sets = base;
+        sets.push_back("human.gain_scale=" + std::to_string(f * s));
+        const Outcome r = run(sets);
+        if (f < 1) {
+          EXPECT_EQ(r.summary["status"], "ok") << type << " " << delay << " s=" << f * s;
+          EXPECT_LT(std::abs(r.col("x_1").back()), 10.0);  // bounded
+        } else {
+          EXPECT_EQ(r.summary["status"], "diverged") << type << " " << delay << " s=" << f * s;
+          EXPECT_TRUE(r.summary.contains("t_diverged"));
+        }
+      }
+    }
+}
+
+TEST(Stability, GrowthRateOfALongRunIsTheSpectralRadius) {
+  // Unstable at 1.02 s*: the envelope of |v| grows like rho^k.
+  const std::vector<std::string> base = {"controller.type=lqr", "human.delay=0.05",
+                                         "sim.duration=20", "metrics.windows=[20]"};
+  const Scenario sc0 = load(base);
+  const double s = stability_report(sc0)["max_gain_scale"].get<double>() * 1.02;
+  std::vector<std::string> sets = base;
+  sets.push_back("human.gain_scale=" + std::to_string(s));
+  const Outcome r = run(sets, true);
+  const Scenario sc = load(sets);
+  const Game g = scenario_game(sc);
+  const ControllerGains robot = solve_scenario_gains(sc, g);
+  const Human human(sc.human, g, robot, sc.sim.dt);
+  const double rho = sampled_spectral_radius(scenario_sampled_loop(sc, robot.K_r, human), s);
+  ASSERT_GT(rho, 1);
+  // Peaks of |v| over two windows of 2 s, 10 s apart (after the start-up transient).
+  const auto& v = r.col("v_1");
+  auto peak = [&](size_t from) {
+    double m = 0;
+    for (size_t i = from; i < from + 2000 && i < v.size(); ++i) m = std::max(m, std::abs(v[i]));
+    return m;
+  };
+  ASSERT_GE(v.size(), 18001u);
+  const double measured = std::log(peak(16000) / peak(6000)) / 10000.0;
+  EXPECT_NEAR(measured, std::log(rho), 0.02 * std::log(rho));
+}
+
+TEST(Tank, LargeTankEqualsNoTankBitForBit) {
+  const std::vector<std::string> base = {"human.delay=0.02", "metrics.energy=true",
+                                         "human.gain_scale=[[0, 1], [5, 3]]"};
+  std::vector<std::string> tank = base;
+  tank.push_back("controller.energy_tank={enabled: true, initial: 1e6, max: 2e6, min: 0}");
+  const Outcome a = run(base, true), b = run(tank, true);
+  ASSERT_EQ(b.summary["energy"]["tank_limited_steps"], 0);
+  for (const char* c : {"x_1", "v_1", "uh_1", "ur_1", "P_h", "P_r", "E_obs"})
+    EXPECT_EQ(a.col(c), b.col(c)) << c;
+  EXPECT_EQ(a.summary["costs"], b.summary["costs"]);
+}
+
+TEST(Tank, StaysAboveMinAndBoundsTheRobotsInjection) {
+  const std::vector<std::string> sets = {
+      "controller.type=lqr",
+      "human.delay=0.05",
+      "metrics.energy=true",
+      "human.gain_scale=[[0, 1], [10, 60]]",
+      "sim.duration=30",
+      "metrics.windows=[30]",
+      "controller.energy_tank={enabled: true, initial: 0.5, max: 1, min: 0.01}"};
+  const Outcome r = run(sets);
+  const auto& T = r.col("E_tank");
+  for (double x : T) ASSERT_GE(x, 0.01);
+  // Above max by at most one step's inflow.
+  double inflow = 0;
+  const auto& P = r.col("P_r");
+  for (double p : P) inflow = std::max(inflow, -p * 1e-3);
+  for (double x : T) ASSERT_LE(x, 1 + inflow + 1e-12);
+}
+
+TEST(PositiveReal, MatchesADenseSweepOfTheClosedForm) {
+  // 1-DOF: G(jw) = jw / (k + kp - m w^2 + jw (d + kd)) and Re G = w^2 (d + kd) / |.|^2.
+  const Scenario sc = load({"controller.type=lqr", "plant.K=20"});
+  const Game g = scenario_game(sc);
+  const ControllerGains robot = solve_scenario_gains(sc, g);
+  const double m = 10, d = 25, k = 20, kp = robot.K_r(0, 0), kd = robot.K_r(0, 1);
+  const PositiveRealResult pr = positive_real_check(g.A, g.Br, robot.K_r, 1e-2, 1e3);
+  double dense = INFINITY, at = 0;
+  for (int i = 0; i <= 200000; ++i) {
+    const double w = std::exp(std::log(1e-2) + (std::log(1e3) - std::log(1e-2)) * i / 200000.0);
+    const std::complex<double> G =
+        std::complex<double>(0, w) / std::complex<double>(k + kp - m * w * w, w * (d + kd));
+    if (G.real() < dense) {
+      dense = G.real();
+      at = w;
+    }
+  }
+  EXPECT_TRUE(pr.passive());
+  EXPECT_NEAR(pr.min_re, dense, 1e-9 * std::abs(dense) + 1e-15);
+  EXPECT_NEAR(pr.omega, at, 1e-3 * at);
+}
+
+TEST(PositiveReal, CirculatoryStiffnessIsNotPassive) {
+  // 2-DOF unit masses, damping 1, a skew-symmetric position coupling: Re G < 0 somewhere.
+  Mat A = Mat::Zero(4, 4), B = Mat::Zero(4, 2), Kr(2, 4);
+  A.topRightCorner(2, 2).setIdentity();
+  A.bottomRightCorner(2, 2) = -Mat::Identity(2, 2);
+  B.bottomRows(2).setIdentity();
+  Kr << 10, 6, 0, 0, -6, 10, 0, 0;
+  const PositiveRealResult pr = positive_real_check(A, B, Kr, 1e-2, 1e3);
+  // A dense sweep of the smallest eigenvalue of the Hermitian part, by explicit inverse.
+  double dense = INFINITY;
+  for (int i = 0; i <= 20000; ++i) {
+    const double w = std::exp(std::log(1e-2) + (std::log(1e3) - std::log(1e-2)) * i / 20000.0);
+    Eigen::MatrixXcd M = (std::complex<double>(0, w) * Eigen::MatrixXcd::Identity(4, 4) -
+                          (A - B * Kr).cast<std::complex<double>>())
+                             .inverse();
+    const Eigen::MatrixXcd G = M.bottomRows(2) * B.cast<std::complex<double>>();
+    const Eigen::Matrix2cd H = 0.5 * (G + G.adjoint());
+    dense = std::min(dense, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2cd>(H).eigenvalues()(0));
+  }
+  EXPECT_LT(dense, 0);
+  EXPECT_FALSE(pr.passive());
+  EXPECT_LE(pr.min_re, dense + 1e-12);
+  EXPECT_NEAR(pr.min_re, dense, 1e-6 * std::abs(dense));
+}
+
+}  // namespace
+}  // namespace phrisim
