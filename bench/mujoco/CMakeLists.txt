@@ -1,2 +1,2 @@
 phrisim_bench(bench_mujoco bench_mujoco.cc)
-target_link_libraries(bench_mujoco PRIVATE phrisim_mujoco phrisim_controllers)
+target_link_libraries(bench_mujoco PRIVATE phrisim_mujoco phrisim_controllers phrisim_sim)

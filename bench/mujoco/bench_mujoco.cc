@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "controllers/controllers.h"
+#include "sim/energy.h"
 #include "sim/mujoco/mujoco_engine.h"
 #include "sim/sample.h"
 #include "support/games.h"
@@ -73,8 +74,11 @@ void BM_BareMjStep(benchmark::State& state) {
 }
 BENCHMARK(BM_BareMjStep)->MinTime(2.0);
 
+// range(1) = 1: with metrics.energy's per-step work (the energy monitor and passivity observer
+// of sim/energy.h, and the P_h, P_r products of a row), the issue-16 overhead goal (< 3 %).
 void BM_ClosedLoopStep(benchmark::State& state) {
   const auto scene = load_ur5_scene();
+  const bool energy = state.range(1) == 1;
   const Scenario sc = state.range(0) == 6 ? six_dof() : experiment();
   const Game g = make_game(sc.plant, sc.weights, sc.task.ref_h, sc.task.ref_r);
   const ControllerGains gains = solve_controller(g, ControllerType::cgt, 0.5);
@@ -83,6 +87,8 @@ void BM_ClosedLoopStep(benchmark::State& state) {
   std::vector<double> buffer;
   buffer.reserve(static_cast<size_t>(kEpisode) * 80);
   Sample s;
+  std::unique_ptr<EnergyMonitor> mon;
+  if (energy) mon = std::make_unique<EnergyMonitor>(sc.plant, 0.001, true);
   long k = 0;
   for (auto _ : state) {
     s.t = static_cast<double>(k) * 0.001;
@@ -98,6 +104,14 @@ void BM_ClosedLoopStep(benchmark::State& state) {
     buffer.insert(buffer.end(), s.u_r.data(), s.u_r.data() + s.u_r.size());
     buffer.insert(buffer.end(), s.f_meas.data(), s.f_meas.data() + s.f_meas.size());
     buffer.insert(buffer.end(), s.extras.begin(), s.extras.end());
+    if (energy) {
+      mon->row(s);
+      const auto v = s.z.tail(s.u_h.size());
+      buffer.push_back(s.u_h.dot(v));
+      buffer.push_back(s.u_r.dot(v));
+      buffer.insert(buffer.end(), s.safety.begin(), s.safety.end());
+      mon->step(s);
+    }
     if (!engine->step(s.u_h, s.u_r)) {
       state.SkipWithError(engine->failure_reason().c_str());
       break;
@@ -105,6 +119,7 @@ void BM_ClosedLoopStep(benchmark::State& state) {
     if (++k == kEpisode) {
       state.PauseTiming();
       engine = std::make_unique<MujocoEngine>(scene, sc);
+      if (energy) mon = std::make_unique<EnergyMonitor>(sc.plant, 0.001, true);
       buffer.clear();
       k = 0;
       state.ResumeTiming();
@@ -112,7 +127,7 @@ void BM_ClosedLoopStep(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_ClosedLoopStep)->Arg(1)->Arg(6)->MinTime(2.0);
+BENCHMARK(BM_ClosedLoopStep)->Args({1, 0})->Args({1, 1})->Args({6, 0})->Args({6, 1})->MinTime(2.0);
 
 }  // namespace
 }  // namespace phrisim

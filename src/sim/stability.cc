@@ -95,6 +95,11 @@ std::vector<Prepared> prepare(const SampledLoop& L) {
   for (const auto& g : groups) {
     Prepared p;
     p.L = groups.size() == 1 ? L : restrict_to(L, g);
+    // A group equal to an earlier one (x, y, z of a diagonal task) has its eigenvalues.
+    const bool seen = std::any_of(out.begin(), out.end(), [&](const Prepared& q) {
+      return q.L.A == p.L.A && q.L.B == p.L.B && q.L.K_h == p.L.K_h && q.L.K_r == p.L.K_r;
+    });
+    if (seen) continue;
     ZohSystem d = zoh_discretise(p.L.A, p.L.B, p.L.dt);
     p.Phi = std::move(d.Ad);
     p.Gam = std::move(d.Bd);
@@ -149,11 +154,11 @@ double continuous_abscissa(const SampledLoop& L, double s) {
   return es.eigenvalues().real().maxCoeff();
 }
 
-// The smallest s >= 0 with unstable(s): a grid from kScaleLo by sqrt 2, then bisection.
+// The smallest s >= 0 with unstable(s): a grid from kScaleLo by factors of 2, then bisection.
 std::optional<double> first_unstable(const std::function<bool(double)>& unstable) {
   if (unstable(0.0)) return 0.0;
   double lo = 0.0;
-  for (double s = kScaleLo; s <= kScaleHi * 1.0000001; s *= std::sqrt(2.0)) {
+  for (double s = kScaleLo; s <= kScaleHi * 1.0000001; s *= 2.0) {
     if (unstable(s)) {
       double hi = s;
       while (hi - lo > 1e-10 * hi) {

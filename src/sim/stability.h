@@ -38,7 +38,7 @@ Mat sampled_loop_matrix(const SampledLoop& L, double gain_scale);
 double sampled_spectral_radius(const SampledLoop& L, double gain_scale);
 
 // The smallest s >= 0 at which the sampled loop's spectral radius reaches 1, searched upward
-// from s = 0 on a grid (factor sqrt 2 from 1e-3 to 1e6) and refined by bisection to 1e-10
+// from s = 0 on a grid (factors of 2 from 1e-3 to 1e6) and refined by bisection to 1e-10
 // relative: the largest human.gain_scale the loop stays stable for. 0 when the loop is unstable
 // without the human; nullopt when it stays stable up to 1e6.
 std::optional<double> max_gain_scale_sampled(const SampledLoop& L);

@@ -1,0 +1,65 @@
+// `phrisim stability`'s analysis (issue 16: under 10 ms for 6 DOF) against the gains solve of
+// the same game measured in the same run (what `phrisim gains` does): the 6-DOF task of
+// scenarios/ur5/six_dof.yaml (diagonal plant, CGT), human delay 0, 10 and 50 steps, on the
+// UR5 path (one-step sensor lag). Timed: spectral radius + max_gain_scale (sampled and
+// continuous) + continuous eigenvalues + the positive-real check (400 frequencies + refinement).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "controllers/controllers.h"
+#include "sim/stability.h"
+
+namespace phrisim {
+namespace {
+
+Mat diag(std::initializer_list<double> v) {
+  Vec d(static_cast<Eigen::Index>(v.size()));
+  Eigen::Index i = 0;
+  for (double x : v) d(i++) = x;
+  return Mat(d.asDiagonal());
+}
+
+Game six_dof_game() {
+  const Plant p{diag({10, 10, 10, 0.5, 0.5, 0.5}), diag({25, 25, 25, 1.25, 1.25, 1.25}),
+                Mat::Zero(6, 6)};
+  const Mat Q = diag({1, 1, 1, 0.5, 0.5, 0.5, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4});
+  const Mat R = diag({5e-4, 5e-4, 5e-4, 5e-2, 5e-2, 5e-2});
+  Vec ref_h = Vec::Zero(12), ref_r = Vec::Zero(12);
+  ref_h.head(6) << 0.25, 0.1, 0, 0, 0, 0.4;
+  return make_game(p, Weights{Q, Mat::Zero(12, 12), Mat::Zero(12, 12), Q, R, R, Mat(), Mat()},
+                   ref_h, ref_r);
+}
+
+void BM_GainsSolve6Dof(benchmark::State& state) {
+  const Game g = six_dof_game();
+  for (auto _ : state) benchmark::DoNotOptimize(solve_controller(g, ControllerType::cgt, 0.5));
+}
+BENCHMARK(BM_GainsSolve6Dof);
+
+void BM_Stability6Dof(benchmark::State& state) {
+  const Game g = six_dof_game();
+  const ControllerGains gains = solve_controller(g, ControllerType::cgt, 0.5);
+  SampledLoop L;
+  L.A = g.A;
+  L.B = g.Br;
+  L.K_h = gains.K_h;
+  L.K_r = gains.K_r;
+  L.dt = 1e-3;
+  L.delay_steps = static_cast<int>(state.range(0));
+  L.sensor_lag = true;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(sampled_spectral_radius(L, 1.0));
+    benchmark::DoNotOptimize(max_gain_scale_sampled(L));
+    benchmark::DoNotOptimize(max_gain_scale_continuous(L));
+    benchmark::DoNotOptimize(continuous_eigenvalues(L, 1.0));
+    benchmark::DoNotOptimize(positive_real_check(L.A, L.B, L.K_r, 1e-3, std::numbers::pi / 1e-3));
+  }
+}
+BENCHMARK(BM_Stability6Dof)->Arg(0)->Arg(10)->Arg(50)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace phrisim
+
+BENCHMARK_MAIN();
