@@ -330,7 +330,7 @@ PointOutcome simulate_point(const ScenarioPoint& point, const RunOptions& opt,
       summary["final_state"] = vector_json(r.metrics.final_state);
     }
     summary["t_end"] = r.t_end;
-    if (energy && r.ok) summary["energy"] = energy_json(sc, sim, *energy, r);
+    if (energy && (r.ok || r.diverged)) summary["energy"] = energy_json(sc, sim, *energy, r);
     if (uses_arbitration(sc)) {
       json sw = json::array();
       for (const SwitchEvent& e : sim.policy->switches())
