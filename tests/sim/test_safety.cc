@@ -218,6 +218,34 @@ TEST(Stability, GrowthRateOfALongRunIsTheSpectralRadius) {
   EXPECT_NEAR(measured, std::log(rho), 0.02 * std::log(rho));
 }
 
+// On the UR5 (MuJoCo, one-step sensor lag in the analysis) within 10 %: bounded for 30 s at
+// 0.9 s*, stopped by the growing oscillation at 1.1 s* (the arm's limits end it before |z|
+// reaches 1e6: torque saturation or lost tracking, status failed). The human and the robot aim
+// at the start pose, which is displaced by 2 cm, so the efforts start small.
+TEST(Stability, Ur5BoundaryWithinTenPercent) {
+  const std::vector<std::string> base = {
+      "sweep={}",          "controller.type=cgt", "controller.alpha=0.2",
+      "human.delay=0.05",  "task.ref_h=[0, 0]",   "task.ref_r=[0, 0]",
+      "task.z0=[0.02, 0]", "sim.duration=30",     "metrics.windows=[30]",
+      "sim.output_dt=0.01"};
+  const std::string file = std::string(PHRISIM_SOURCE_DIR) + "/scenarios/ur5/experiment.yaml";
+  const nlohmann::ordered_json rep =
+      stability_report(load_scenario(file, base).points.at(0).scenario);
+  ASSERT_TRUE(rep["sensor_lag"].get<bool>());
+  const double s = rep["max_gain_scale"];
+  for (double f : {0.9, 1.1}) {
+    std::vector<std::string> sets = base;
+    sets.push_back("human.gain_scale=" + std::to_string(f * s));
+    const PointOutcome o = simulate_point(
+        load_scenario(file, sets).points.at(0), {},
+        [](const TrajectoryColumns& c) { return std::make_unique<TrajectoryTable>(c); }, {});
+    if (f < 1)
+      EXPECT_TRUE(o.ok) << o.reason;
+    else
+      EXPECT_FALSE(o.ok) << "bounded at 1.1 s* = " << f * s;
+  }
+}
+
 TEST(Tank, LargeTankEqualsNoTankBitForBit) {
   const std::vector<std::string> base = {"human.delay=0.02", "metrics.energy=true",
                                          "human.gain_scale=[[0, 1], [5, 3]]"};
