@@ -32,7 +32,9 @@ EnergyMonitor::EnergyMonitor(const Plant& plant, double h, bool measured_force)
   Mat Pv = Mat::Zero(n, nz + n);
   Pv.block(0, n, n, n).setIdentity();
   W_d_ = quadratic_integral(F, Pv.transpose() * plant.D * Pv, h);
+  W_d_ = 0.5 * (W_d_ + W_d_.transpose()).eval();
   w_ = Vec::Zero(nz + n);
+  Wd_w_ = Vec::Zero(nz + n);
 }
 
 void EnergyMonitor::row(Sample& s) {
@@ -47,10 +49,9 @@ void EnergyMonitor::step(const Sample& s) {
   if (!started_) {
     z0_ = s.z;
     started_ = true;
-  } else {
-    const Vec dx = s.z.head(n) - x_prev_;
-    e_.E_h += fh_prev_.dot(dx);
-    e_.E_r += ur_prev_.dot(dx);
+  } else {  // expressions only: no temporary vector per step
+    e_.E_h += fh_prev_.dot(s.z.head(n) - x_prev_);
+    e_.E_r += ur_prev_.dot(s.z.head(n) - x_prev_);
   }
   if (tank_) tank_min_ = std::min(tank_min_, *tank_);
   x_prev_ = s.z.head(n);
@@ -58,7 +59,8 @@ void EnergyMonitor::step(const Sample& s) {
   ur_prev_ = s.u_r;
   w_.head(2 * n) = s.z;
   w_.tail(n) = fh + s.u_r;
-  e_.E_dissipated += w_.dot(W_d_ * w_);
+  Wd_w_.noalias() = W_d_.selfadjointView<Eigen::Upper>() * w_;
+  e_.E_dissipated += w_.dot(Wd_w_);
   E_obs_ += h_ * fh.dot(s.z.tail(n));
   E_obs_min_ = std::min(E_obs_min_, E_obs_);
 }

@@ -70,7 +70,7 @@ class EnergyMonitor : public StepMonitor {
   double h_;
   bool measured_;
   Mat W_d_;  // the dissipation's per-step form on [z; u]
-  Vec w_;
+  Vec w_, Wd_w_;
   EnergyTotals e_;
   Vec z0_, x_prev_, fh_prev_, ur_prev_;
   bool started_ = false;
