@@ -47,7 +47,7 @@ struct ControllerSpec {
   std::vector<std::pair<double, double>> alpha_schedule;  // [[t, alpha], ...]; empty = constant
   ArbitrationSpec arbitration;
   SwitchingSpec switch_spec;
-  EnergyTankSpec energy_tank;
+  EnergyTankSpec energy_tank = {};
 };
 
 }  // namespace phrisim

@@ -37,10 +37,10 @@ struct HumanSpec {
   // The stiffening arm: the law's gain K is multiplied by gain_scale, or by the piecewise linear
   // schedule [[t, s], ...] (held outside its times) when one is given.
   double gain_scale = 1.0;
-  std::vector<std::pair<double, double>> gain_scale_schedule;
+  std::vector<std::pair<double, double>> gain_scale_schedule = {};
   // kg: the hand's mass carried by the handle; the force reaching the handle (and the sensor)
   // is u_h - arm_mass * a. The engines read it (nullopt = 0).
-  std::optional<double> arm_mass;
+  std::optional<double> arm_mass = std::nullopt;
 };
 
 // The gain scale at time t (the schedule interpolated linearly, held outside).

@@ -42,7 +42,7 @@ struct LoopResult {
   RunMetrics metrics;
   // The state left kDivergenceBound (or became NaN): `reason` says when (status `diverged`).
   bool diverged = false;
-  std::vector<AffineSegment> closed_form_segments;  // run_closed_form's pieces (energy)
+  std::vector<AffineSegment> closed_form_segments = {};  // run_closed_form's pieces (energy)
 };
 
 // Number of steps of length dt in `duration`; throws InputError when it is not a whole number.

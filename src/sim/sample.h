@@ -20,7 +20,8 @@ struct Sample {
                                // filled for video frames only
   std::vector<double> q;       // joint positions (MuJoCo engine; empty otherwise)
   std::vector<double> extras;  // Engine::extra_values() at t
-  std::vector<double> safety;  // metrics.energy: E_obs (and E_tank) at t (LoopOutputs::monitor)
+  std::vector<double> safety =
+      {};  // metrics.energy: E_obs (and E_tank) at t (LoopOutputs::monitor)
 };
 
 }  // namespace phrisim

@@ -26,7 +26,7 @@ struct TrajectoryColumns {
   bool ref_h = false;                      // `refh_1..refh_2n` (task.ref_h_schedule given)
   // metrics.energy: `P_h`, `P_r` and these names, their values from Sample::safety (last).
   bool energy = false;
-  std::vector<std::string> safety;
+  std::vector<std::string> safety = {};
 };
 
 // The columns of trajectory.csv and a sample's values in that order (the file and the

@@ -125,34 +125,56 @@ TEST(Energy, OffByDefaultLeavesOutputsAlone) {
   EXPECT_FALSE(a.summary.contains("stability"));
 }
 
-// The stacked loop built here in the state-delay layout [z_k; z_{k-1}; ...; z_{k-d}] (math.md),
-// for a 1-DOF plant, linear engine, no lag.
-double hand_radius(const Mat& Phi, const Mat& Gam, const Mat& Kh, const Mat& Kr, int d) {
-  const int N = 2 * (d + 1);
+// The stacked loop built here in the state-delay layout [z_k; z_{k-1}; ...; z_{k-d}; y_{k-1};
+// p_k] (math.md), for a 1-DOF plant: the lag y_k = a y_{k-1} + (1 - a) (-K_h z_{k-d}), the
+// sensor p_{k+1} = p_k + g (u_k - p_k) with the plant driven by p_k when `sensor`.
+double hand_radius(const Mat& Phi, const Mat& Gam, const Mat& Kh, const Mat& Kr, int d, double a,
+                   bool sensor, double g) {
+  const int iz = 2 * (d + 1), iy = iz, ip = iy + 1, N = ip + 1;
   Mat T = Mat::Zero(N, N);
+  // u_k as a row over the state.
+  Mat U = Mat::Zero(1, N);
+  U.block(0, 2 * d, 1, 2) = -(1 - a) * Kh;
+  U(0, iy) = a;
   T.topLeftCorner(2, 2) = Phi - Gam * Kr;
-  T.block(0, 2 * d, 2, 2) += -Gam * Kh;
+  if (sensor)
+    T.block(0, ip, 2, 1) += Gam;
+  else
+    T.topRows(2) += Gam * U;
   for (int i = 1; i <= d; ++i) T.block(2 * i, 2 * (i - 1), 2, 2).setIdentity();
+  T.row(iy) = U;
+  T.row(ip) = g * U;
+  T(ip, ip) += 1 - g;
   Eigen::EigenSolver<Mat> es(T, false);
   return es.eigenvalues().cwiseAbs().maxCoeff();
 }
 
 TEST(Stability, SpectralRadiusMatchesHandBuiltStateDelayLoop) {
   for (const char* type : {"cgt", "lqr", "ncgt"})
-    for (int d : {0, 1, 7, 50}) {
-      const Scenario sc =
-          load({std::string("controller.type=") + type, "human.delay=" + std::to_string(d * 1e-3)});
-      const Game g = scenario_game(sc);
-      const ControllerGains robot = solve_scenario_gains(sc, g);
-      const Human human(sc.human, g, robot, sc.sim.dt);
-      const SampledLoop L = scenario_sampled_loop(sc, robot.K_r, human);
-      const ZohSystem z = zoh_discretise(L.A, L.B, 1e-3);
-      for (double s : {1.0, 10.0, 40.0}) {
-        const double mine = sampled_spectral_radius(L, s);
-        const double hand = hand_radius(z.Ad, z.Bd, s * human.law_gain(), robot.K_r, d);
-        EXPECT_NEAR(mine, hand, 1e-9) << type << " d=" << d << " s=" << s;
+    for (int d : {0, 1, 7, 50})
+      for (int variant = 0; variant < 3; ++variant) {  // plain, lag 20 ms, UR5 sensor filter
+        std::vector<std::string> sets = {std::string("controller.type=") + type,
+                                         "human.delay=" + std::to_string(d * 1e-3)};
+        if (variant == 1) sets.push_back("human.lag=0.02");
+        if (variant == 2) {
+          sets.push_back("sim.engine=mujoco");
+          sets.push_back("sim.sensor.filter_tau=0.005");
+        }
+        const Scenario sc = load(sets);
+        const Game g = scenario_game(sc);
+        const ControllerGains robot = solve_scenario_gains(sc, g);
+        const Human human(sc.human, g, robot, sc.sim.dt);
+        const SampledLoop L = scenario_sampled_loop(sc, robot.K_r, human);
+        const ZohSystem z = zoh_discretise(L.A, L.B, 1e-3);
+        const double a = variant == 1 ? std::exp(-1e-3 / 0.02) : 0.0;
+        const double gs = variant == 2 ? 1 - std::exp(-1e-3 / 0.005) : 1.0;
+        for (double s : {1.0, 10.0, 40.0}) {
+          const double mine = sampled_spectral_radius(L, s);
+          const double hand =
+              hand_radius(z.Ad, z.Bd, s * human.law_gain(), robot.K_r, d, a, variant == 2, gs);
+          EXPECT_NEAR(mine, hand, 1e-9) << type << " d=" << d << " s=" << s << " v=" << variant;
+        }
       }
-    }
 }
 
 TEST(Stability, WorkedExampleOfMathMd) {
