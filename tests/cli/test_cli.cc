@@ -174,8 +174,9 @@ TEST_F(Cli, DivergingRunIsExitOneAndSaysWhy) {
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.err.find("diverged"), std::string::npos) << r.err;
   const std::string summary = slurp(dir_ / "u" / "summary.json");
-  EXPECT_NE(summary.find("\"status\": \"failed\""), std::string::npos);
-  EXPECT_NE(summary.find("diverged"), std::string::npos);
+  // interface.md "Interaction safety": status diverged, and when.
+  EXPECT_NE(summary.find("\"status\": \"diverged\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"t_diverged\""), std::string::npos) << summary;
   EXPECT_TRUE(fs::exists(dir_ / "u" / "trajectory.csv"));  // what was recorded is kept
 }
 
