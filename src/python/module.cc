@@ -130,7 +130,11 @@ py::tuple to_python(PointRun&& run) {
       trajectory[py::str(header[j])] = owning_array(std::move(columns[j]));
   }
   const PointOutcome& o = run.outcome;
-  const std::string status = o.ok ? "ok" : o.interrupted ? "interrupted" : "failed";
+  const bool diverged = o.summary.contains("status") && o.summary["status"] == "diverged";
+  const std::string status = o.ok            ? "ok"
+                             : o.interrupted ? "interrupted"
+                             : diverged      ? "diverged"
+                                             : "failed";
   return py::make_tuple(o.ok, status, o.reason, o.folder, run.sweep_values, trajectory,
                         o.summary.dump());
 }

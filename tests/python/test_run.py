@@ -112,7 +112,8 @@ def test_a_failed_run_raises_run_error_with_the_result():
     with pytest.raises(phrisim.RunError, match="diverged") as e:
         phrisim.run(sc)
     (r,) = e.value.results
-    assert not r.ok and r.summary["status"] == "failed" and len(r.trajectory["t"]) > 1
+    assert not r.ok and r.summary["status"] == "diverged" and r.status == "diverged"
+    assert len(r.trajectory["t"]) > 1 and "t_diverged" in r.summary
     assert not phrisim.run(sc, check=False).ok
 
 

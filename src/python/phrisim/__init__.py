@@ -90,8 +90,8 @@ class Box:
 class Result:
     """One simulated point: .trajectory (numpy arrays keyed by trajectory.csv column, the very
     doubles the CLI writes), .summary (summary.json less "resources"), .ok, .status ("ok",
-    "failed"), .reason, .folder (the sweep folder, "" without a sweep) and .point (its sweep
-    values as written)."""
+    "failed", "diverged"), .reason, .folder (the sweep folder, "" without a sweep) and .point
+    (its sweep values as written)."""
 
     def __init__(self, raw):
         self.ok, self.status, self.reason, self.folder, point, self.trajectory, summary = raw
