@@ -118,6 +118,23 @@ TEST(Energy, SteppedBalanceWithDelayArmMassAndStiffness) {
     EXPECT_NEAR(f[k], uh[k - 1] - 2 * (v[k] - v[k - 1]) / 1e-3, 1e-9 * (1 + std::abs(f[k])));
 }
 
+TEST(GainScale, ScheduleMultipliesTheLawPiecewiseLinearly) {
+  // [[0, 1], [5, 3]]: 2 at t = 2.5 s, 3 from 5 s on; the same state, the unscaled human's law.
+  const Scenario sc = load({"human.gain_scale=[[0, 1], [5, 3]]"}), plain = load({});
+  const Game g = scenario_game(sc);
+  const ControllerGains robot = solve_scenario_gains(sc, g);
+  Human scaled(sc.human, g, robot, 1e-3), unscaled(plain.human, g, robot, 1e-3);
+  EXPECT_FALSE(scaled.is_ideal());
+  const Vec z = (Vec(2) << 0.3, -0.2).finished();
+  for (long k = 0; k <= 6000; ++k) {
+    const Vec a = scaled.effort(z), b = unscaled.effort(z);
+    const double want = k <= 5000 ? 1 + 2 * (k * 1e-3) / 5 : 3.0;
+    if (k % 1250 == 0) {
+      EXPECT_NEAR(a(0), want * b(0), 1e-12 * std::abs(b(0))) << k;
+    }
+  }
+}
+
 TEST(Energy, OffByDefaultLeavesOutputsAlone) {
   const Outcome a = run({}), b = run({"metrics.energy=false"});
   EXPECT_EQ(a.table->header(), b.table->header());
