@@ -1,4 +1,4 @@
-add_library(phrisim_common atomic_file.cc bounded_read.cc error.cc numfmt.cc paths.cc suggest.cc)
+add_library(phrisim_common atomic_file.cc bounded_read.cc error.cc numfmt.cc paths.cc suggest.cc reference.cc)
 target_include_directories(phrisim_common PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(phrisim_common PUBLIC Eigen3::Eigen)
 target_compile_definitions(phrisim_common PRIVATE

@@ -65,7 +65,8 @@ struct Human::Impl {
   Vec rate_y;
 
   bool sat_on = false;
-  Vec u;  // work
+  Vec ff;  // feedforward (moving references); empty = none
+  Vec u;   // work
 
   explicit Impl(const HumanSpec& sp) : spec(sp), gauss(sp.noise.seed) {}
 
@@ -184,6 +185,7 @@ Vec Human::effort(const Vec& z_true) {
     const long seen = m.step >= m.delay ? (m.step - m.delay) % slots : 0;
     m.u.noalias() = -m.K * (m.history.col(seen) - m.s);
   }
+  if (m.ff.size()) m.u += m.ff;
   if (m.noise_on) {
     const double sd = m.spec.noise.std;
     if (!m.ou) {
@@ -212,7 +214,17 @@ Vec Human::effort(const Vec& z_true) {
   return m.u;
 }
 
-Vec Human::nominal(const Vec& z_true) const { return impl_->robot.u_h(z_true); }
+Vec Human::nominal(const Vec& z_true) const {
+  if (impl_->ff.size()) return impl_->robot.u_h(z_true) + impl_->ff;
+  return impl_->robot.u_h(z_true);
+}
+
+void Human::set_feedforward(const Vec& u_ff) {
+  if (u_ff.size() && (u_ff.size() != impl_->u.size() || !u_ff.allFinite()))
+    throw InputError("human: the feedforward must be a finite vector of " +
+                     std::to_string(impl_->u.size()) + " entries");
+  impl_->ff = u_ff;
+}
 
 void Human::set_robot_gains(const ControllerGains& robot) {
   impl_->robot = robot;

@@ -50,6 +50,10 @@ class Human {
   // for the rare law a belief inherited from the robot's game, which is solved again; throws
   // RunError if that fails, keeping the previous law).
   void set_references(const Vec& ref_h, const ControllerGains& robot);
+  // Moving references (task.ref_h / ref_r trajectories): `u_ff` (n) is added to the law's
+  // effort from the next effort() on, before noise, lag, rate limit and saturation, and to
+  // nominal(). Empty or never called: none (the set-point laws, bit for bit).
+  void set_feedforward(const Vec& u_ff);
   // True when the human is exactly the ideal player (no noise, delay, lag, limits, belief
   // mismatch or fitted gains): the closed loop is then LTI and may be solved in closed form.
   bool is_ideal() const;

@@ -336,7 +336,8 @@ struct SceneRenderer::Impl {
     // reports them (a moving human target, a changing alpha), else the ones at t = 0.
     const bool from_sample = s.ref_h.size() > 0;
     add_sphere(task_point(ee_start, from_sample ? s.ref_h : setup.ref_h), 0.03, kHumanRgba);
-    add_sphere(task_point(ee_start, setup.ref_r), 0.03, kRobotRgba);
+    // A moving robot target comes with every sample (Sample::ref_r; empty otherwise).
+    add_sphere(task_point(ee_start, s.ref_r.size() ? s.ref_r : setup.ref_r), 0.03, kRobotRgba);
     const Vec& shared = from_sample ? s.shared_ref : setup.shared_ref;
     if (shared.size()) add_sphere(task_point(ee_start, shared), 0.035, kSharedRgba);
     // Arrows: the measured human force above the handle, the robot's effort below it.

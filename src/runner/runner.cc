@@ -172,7 +172,8 @@ Simulation::Simulation(const Scenario& sc, const RunOptions& opt)
     : game(scenario_game(sc)), policy(make_robot_policy(sc, game)), robot(policy->gains()) {
   human = std::make_unique<Human>(sc.human, game, robot, sc.sim.dt, fitted_weights(sc.human));
   engine = make_engine(sc, opt);
-  closed_form = !opt.stepped && policy->fixed() && sc.sim.engine == "linear" && human->is_ideal();
+  closed_form = !opt.stepped && !sc.task.moving() && policy->fixed() && sc.sim.engine == "linear" &&
+                human->is_ideal();
 }
 
 LoopResult Simulation::run(const Scenario& sc, const LoopOutputs& out) {
@@ -227,6 +228,7 @@ PointOutcome simulate_point(const ScenarioPoint& point, const RunOptions& opt,
     cols.dof = sc.dof();
     cols.alpha_active = uses_arbitration(sc);
     cols.ref_h = !sc.task.ref_h_schedule.empty();
+    if (sc.task.moving()) cols.ref_h = cols.ref_r = true;  // moving references
     cols.engine_extras = sim.engine->extra_columns();
     const std::unique_ptr<TrajectorySink> traj = open_trajectory(cols);
     std::unique_ptr<VideoRecorder> video;

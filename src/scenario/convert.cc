@@ -472,6 +472,8 @@ class LoadVisitor final : public FieldVisitor, public CheckContext {
   void state_vector(const char* key, Vec& v, const Size& size, double pos, const Doc&) override {
     v = c_.vector(map_, key, path_, size.rows, size.why, default_vector(size, pos));
   }
+  void reference(const char* key, Vec& v, std::optional<RefTrajectory>& traj, const Size& size,
+                 double pos, const Doc&) override;
   void vector_schedule(const char* key, std::vector<std::pair<double, Vec>>& x, const Size& size,
                        const char* value_name, Range times, const Doc&) override;
   void number_or_schedule(const char* key, double& x,
@@ -538,6 +540,121 @@ void LoadVisitor::path(const char* key, std::string& x, const Doc&) {
   std::error_code ec;
   fs::path abs = fs::absolute(p, ec);
   x = (ec ? p : abs).lexically_normal().string();
+}
+
+void LoadVisitor::reference(const char* key, Vec& v, std::optional<RefTrajectory>& traj,
+                            const Size& size, double pos, const Doc&) {
+  const YNode* n = get(key);
+  traj.reset();
+  if (!n || !n->is_map()) {
+    v = c_.vector(map_, key, path_, size.rows, size.why, default_vector(size, pos));
+    return;
+  }
+  const std::string p = key_path(key);
+  const int dof = size.rows / size.per_dof;
+  const std::string dof_why = "plant.dof = " + std::to_string(dof);
+  const YNode* kind_node = n->find("kind");
+  if (!kind_node)
+    c_.fail(n->loc, p + ": a trajectory needs `kind: sine | multisine | min_jerk | table`");
+  const std::string kind = c_.string(*kind_node, p + ".kind");
+  RefTrajectory r;
+  std::vector<const char*> keys;
+  if (kind == "sine") {
+    r.kind = RefTrajectory::Kind::sine;
+    keys = {"kind", "amplitude", "frequency", "phase", "offset"};
+  } else if (kind == "multisine") {
+    r.kind = RefTrajectory::Kind::multisine;
+    keys = {"kind", "terms"};
+  } else if (kind == "min_jerk") {
+    r.kind = RefTrajectory::Kind::min_jerk;
+    keys = {"kind", "from", "to", "t0", "duration"};
+  } else if (kind == "table") {
+    r.kind = RefTrajectory::Kind::table;
+    keys = {"kind", "file"};
+  } else {
+    c_.fail(kind_node->loc,
+            p + ".kind: expected sine, multisine, min_jerk or table, got '" + kind + "'");
+  }
+  auto check_map_keys = [&](const YNode& m, const std::vector<const char*>& allowed,
+                            const std::string& where) {
+    for (const MapEntry& e : m.entries) {
+      bool ok = false;
+      std::string list;
+      for (const char* a : allowed) {
+        ok = ok || e.key == a;
+        list += (list.empty() ? "" : ", ") + std::string(a);
+      }
+      if (!ok)
+        c_.fail(e.key_loc,
+                "unknown key '" + e.key + "' in " + where + " (expected one of: " + list + ")");
+    }
+  };
+  check_map_keys(*n, keys, p + " (kind " + kind + ")");
+  // A parameter: a scalar (the same for every coordinate) or a list of `dof` numbers.
+  auto param = [&](const YNode& m, const char* k, const std::string& where, Range range,
+                   std::optional<double> def) -> Vec {
+    const YNode* x = m.find(k);
+    const std::string path = where + "." + k;
+    if (!x) {
+      if (!def) c_.fail(m.loc, where + ": `" + k + "` is required");
+      return Vec::Constant(dof, *def);
+    }
+    Vec out =
+        x->is_seq() ? c_.vector(*x, path, dof, dof_why) : Vec::Constant(dof, c_.number(*x, path));
+    for (int i = 0; i < dof; ++i)
+      if (!in_range(out(i), range))
+        c_.fail(x->is_seq() ? x->items[i].loc : x->loc,
+                path + " must be " + range_text(range) + " (got " + fmt_double(out(i)) + ")");
+    return out;
+  };
+  switch (r.kind) {
+    case RefTrajectory::Kind::sine:
+      r.amplitude = param(*n, "amplitude", p, Range::any, std::nullopt);
+      r.frequency = param(*n, "frequency", p, Range::nonneg, std::nullopt);
+      r.phase = param(*n, "phase", p, Range::any, 0.0);
+      r.offset = param(*n, "offset", p, Range::any, 0.0);
+      break;
+    case RefTrajectory::Kind::multisine: {
+      const YNode* terms = n->find("terms");
+      if (!terms || !terms->is_seq() || terms->items.empty())
+        c_.fail(terms ? terms->loc : n->loc,
+                p + ".terms: expected a non-empty list of {amplitude, period, phase}");
+      for (size_t i = 0; i < terms->items.size(); ++i) {
+        const YNode& t = terms->items[i];
+        const std::string w = p + ".terms[" + std::to_string(i) + "]";
+        if (!t.is_map())
+          c_.fail(t.loc, w + ": expected {amplitude, period, phase}, got " + describe(t));
+        check_map_keys(t, {"amplitude", "period", "phase"}, w);
+        r.terms.push_back({param(t, "amplitude", w, Range::any, std::nullopt),
+                           param(t, "period", w, Range::positive, std::nullopt),
+                           param(t, "phase", w, Range::any, 0.0)});
+      }
+      break;
+    }
+    case RefTrajectory::Kind::min_jerk: {
+      r.from = param(*n, "from", p, Range::any, std::nullopt);
+      r.to = param(*n, "to", p, Range::any, std::nullopt);
+      r.t0 = param(*n, "t0", p, Range::nonneg, 0.0)(0);
+      r.duration = param(*n, "duration", p, Range::positive, std::nullopt)(0);
+      for (const char* k : {"t0", "duration"})
+        if (const YNode* x = n->find(k); x && !x->is_scalar())
+          c_.fail(x->loc, p + "." + k + ": expected a number, got " + describe(*x));
+      break;
+    }
+    case RefTrajectory::Kind::table: {
+      const YNode* f = n->find("file");
+      if (!f) c_.fail(n->loc, p + ": `file` is required");
+      const std::string text = c_.string(*f, p + ".file");
+      fs::path fp(text);
+      if (fp.is_relative() && f->loc.from_file()) fp = fs::path(f->loc.file).parent_path() / fp;
+      std::error_code ec;
+      const fs::path abs = fs::absolute(fp, ec);
+      r = read_ref_table((ec ? fp : abs).lexically_normal().string(), dof);
+      break;
+    }
+  }
+  v = ref_state(r, 0.0);
+  traj = std::move(r);
 }
 
 void LoadVisitor::vector_schedule(const char* key, std::vector<std::pair<double, Vec>>& x,

@@ -64,6 +64,31 @@ std::string schedule(const std::vector<std::pair<double, T>>& xs, Text text) {
   return list(xs, [&](const auto& p) { return "[" + num(p.first) + ", " + text(p.second) + "]"; });
 }
 
+// A moving reference in flow style, every parameter as a list of n.
+std::string trajectory(const RefTrajectory& r) {
+  std::string s = std::string("{kind: ") + to_string(r.kind);
+  switch (r.kind) {
+    case RefTrajectory::Kind::sine:
+      s += ", amplitude: " + vec(r.amplitude) + ", frequency: " + vec(r.frequency) +
+           ", phase: " + vec(r.phase) + ", offset: " + vec(r.offset);
+      break;
+    case RefTrajectory::Kind::multisine:
+      s += ", terms: " + list(r.terms, [](const RefTrajectory::Term& t) {
+             return "{amplitude: " + vec(t.amplitude) + ", period: " + vec(t.period) +
+                    ", phase: " + vec(t.phase) + "}";
+           });
+      break;
+    case RefTrajectory::Kind::min_jerk:
+      s += ", from: " + vec(r.from) + ", to: " + vec(r.to) + ", t0: " + num(r.t0) +
+           ", duration: " + num(r.duration);
+      break;
+    case RefTrajectory::Kind::table:
+      s += ", file: " + quoted(r.file);
+      break;
+  }
+  return s + "}";
+}
+
 // Writes every key: top-level keys and sections' keys one per line, nested sections in flow
 // style ({a: 1, b: 2}).
 class EmitVisitor final : public FieldVisitor {
@@ -114,6 +139,10 @@ class EmitVisitor final : public FieldVisitor {
   void state_vector(const char* k, Vec& v, const Size&, double, const Doc&) override {
     put(k, vec(v));
   }
+  void reference(const char* k, Vec& v, std::optional<RefTrajectory>& traj, const Size&, double,
+                 const Doc&) override {
+    put(k, traj ? trajectory(*traj) : vec(v));
+  }
   void vector_schedule(const char* k, std::vector<std::pair<double, Vec>>& x, const Size&,
                        const char*, Range, const Doc&) override {
     if (!x.empty()) put(k, schedule(x, vec));  // written only when given
@@ -150,6 +179,17 @@ std::string bytes_of(const Mat& m) {
          std::string(reinterpret_cast<const char*>(m.data()), sizeof(double) * m.size());
 }
 std::string bytes_of(const Vec& v) { return bytes_of(Mat(v)); }
+// A moving reference: its kind, every parameter and the table's numbers.
+std::string bytes_of_traj(const RefTrajectory& r) {
+  std::string b = "traj" + bytes_of(r.kind) + bytes_of(r.amplitude) + bytes_of(r.frequency) +
+                  bytes_of(r.phase) + bytes_of(r.offset) + bytes_of(r.terms.size());
+  for (const RefTrajectory::Term& t : r.terms)
+    b += bytes_of(t.amplitude) + bytes_of(t.period) + bytes_of(t.phase);
+  b += bytes_of(r.from) + bytes_of(r.to) + bytes_of(r.t0) + bytes_of(r.duration) + r.file + '\0';
+  b += bytes_of(r.t.size());
+  for (double x : r.t) b += bytes_of(x);
+  return b + bytes_of(r.values);
+}
 
 // Every typed value by its key path, as bytes (doubles bitwise): two scenarios differ exactly
 // in the keys whose bytes differ. Optional sections and empty schedules are visited too.
@@ -191,6 +231,10 @@ class CollectVisitor final : public FieldVisitor {
   }
   void state_vector(const char* k, Vec& v, const Size&, double, const Doc&) override {
     put(k, bytes_of(v));
+  }
+  void reference(const char* k, Vec& v, std::optional<RefTrajectory>& traj, const Size&, double,
+                 const Doc&) override {
+    put(k, traj ? bytes_of(v) + bytes_of_traj(*traj) : bytes_of(v));
   }
   void vector_schedule(const char* k, std::vector<std::pair<double, Vec>>& x, const Size&,
                        const char*, Range, const Doc&) override {

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/reference.h"
 #include "common/types.h"
 #include "controllers/game.h"
 
@@ -107,6 +108,10 @@ class FieldVisitor {
   // A list of size.rows numbers; default [pos (n times), 0 (n times)].
   virtual void state_vector(const char* key, Vec& v, const Size& size, double pos,
                             const Doc& doc) = 0;
+  // A state vector as state_vector, or a moving reference {kind: sine | multisine | min_jerk |
+  // table, ...} (common/reference.h): `traj` is set and `v` is its state at t = 0.
+  virtual void reference(const char* key, Vec& v, std::optional<RefTrajectory>& traj,
+                         const Size& size, double pos, const Doc& doc) = 0;
   // [[t, vector], ...] with times in `times` strictly increasing; emitted only when non-empty.
   virtual void vector_schedule(const char* key, std::vector<std::pair<double, Vec>>& x,
                                const Size& size, const char* value_name, Range times,

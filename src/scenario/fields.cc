@@ -52,10 +52,22 @@ void visit_plant(FieldVisitor& v, Plant& p) {
 void visit_task(FieldVisitor& v, TaskSpec& t, int n) {
   const Size n2 = state_size(n);
   v.state_vector("z0", t.z0, n2, 0.0, {"m, m/s", "the start state"});
-  v.state_vector("ref_h", t.ref_h, n2, 1.0, {"m, m/s", "the human's target (paper: `[1, 0]`)"});
-  v.state_vector("ref_r", t.ref_r, n2, 0.5, {"m, m/s", "the robot's target (paper: `[0.5, 0]`)"});
+  v.reference("ref_h", t.ref_h, t.ref_h_traj, n2, 1.0,
+              {"m, m/s", "the human's target (paper: `[1, 0]`), or a moving one"});
+  v.reference("ref_r", t.ref_r, t.ref_r_traj, n2, 0.5,
+              {"m, m/s", "the robot's target (paper: `[0.5, 0]`), or a moving one"});
+  v.optional_number("feedforward", t.feedforward, Range::nonneg,
+                    {"",
+                     "moving references: the fraction of the reference's inverse dynamics "
+                     "the players add (0 = feedback only, as Li et al. 2019)",
+                     "1"});
   v.vector_schedule("ref_h_schedule", t.ref_h_schedule, n2, "ref_h", Range::positive,
                     {"s; m, m/s", "the human's target from each t on (see below)", "`[]` (none)"});
+  v.check([&](const CheckContext& k) {
+    if (t.ref_h_traj && !t.ref_h_schedule.empty())
+      k.fail(k.node("ref_h_schedule"),
+             "task.ref_h_schedule cannot be combined with a moving task.ref_h (a trajectory)");
+  });
 }
 
 void visit_weights(FieldVisitor& v, Weights& w, int n) {

@@ -101,6 +101,12 @@ class DocVisitor final : public FieldVisitor {
     row(k, "vector " + dof_words(size),
         pos == 0 ? "all zeros" : code("[" + num(pos) + " (n times), 0 (n times)]"), d, "");
   }
+  void reference(const char* k, Vec&, std::optional<RefTrajectory>&, const Size& size, double pos,
+                 const Doc& d) override {
+    row(k, "vector " + dof_words(size) + " or trajectory",
+        pos == 0 ? "all zeros" : code("[" + num(pos) + " (n times), 0 (n times)]"), d,
+        "trajectory: `{kind: sine | multisine | min_jerk | table, ...}` (see below)");
+  }
   void vector_schedule(const char* k, std::vector<std::pair<double, Vec>>&, const Size& size,
                        const char* value_name, Range times, const Doc& d) override {
     row(k, "list of `[t, " + std::string(value_name) + "]` pairs", "", d,

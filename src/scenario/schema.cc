@@ -58,6 +58,10 @@ class SchemaVisitor final : public FieldVisitor {
     leaf(k);
   }
   void state_vector(const char* k, Vec&, const Size&, double, const Doc&) override { leaf(k); }
+  void reference(const char* k, Vec&, std::optional<RefTrajectory>&, const Size&, double,
+                 const Doc&) override {
+    leaf(k);
+  }
   void vector_schedule(const char* k, std::vector<std::pair<double, Vec>>&, const Size&,
                        const char*, Range, const Doc&) override {
     leaf(k);

@@ -99,7 +99,64 @@ Stepper::Stepper(const SimSetup& sc, const Game& game, RobotPolicy& robot, Human
       positions_(engine.dof()),
       u_h_prev_(Vec::Zero(engine.dof())) {
   s_.ref_h = game.ref_h;
+  moving_ = sc.task.moving();
+  if (moving_) {
+    const Mat Rh_inv = game.w.Rh.inverse(), Rr_inv = game.w.Rr.inverse();
+    S_h_ = Rh_inv * (Rh_inv + Rr_inv).inverse();
+  }
   prepare();
+}
+
+// The robot's set-points for the references (rh, rr): set_references is linear in them, so
+// the set-points' derivatives are the set-points of the references' derivatives.
+static void set_points_of(RobotPolicy& robot, const Vec& rh, const Vec& rr, Vec& s_h, Vec& s_r) {
+  robot.set_references(rh, rr);
+  s_h = robot.gains().s_h;
+  s_r = robot.gains().s_r;
+}
+
+void Stepper::move_references(double t) {
+  const TaskSpec& task = sc_.task;
+  const Plant& pl = sc_.plant;
+  const int n = engine_.dof();
+  auto at = [](const std::optional<RefTrajectory>& tr, const Vec& fixed, double time, Vec& z,
+               Vec& dz) {
+    if (!tr) {
+      z = fixed;
+      dz = Vec::Zero(fixed.size());
+      return;
+    }
+    const RefPoint q = eval_ref(*tr, time);
+    z.resize(2 * q.p.size());
+    z << q.p, q.v;
+    dz.resize(2 * q.p.size());
+    dz << q.v, q.a;
+  };
+  Vec rh, rr, drh, drr;
+  const double c = task.feedforward.value_or(1.0);
+  Vec ff_h = Vec::Zero(n), ff_r = Vec::Zero(n);
+  if (c != 0) {
+    const double tm = t + 0.5 * sc_.sim.dt;
+    at(task.ref_h_traj, task.ref_h, tm, rh, drh);
+    at(task.ref_r_traj, task.ref_r, tm, rr, drr);
+    Vec ds_h, ds_r, sh, sr;
+    set_points_of(robot_, drh, drr, ds_h, ds_r);
+    set_points_of(robot_, rh, rr, sh, sr);
+    auto inverse_dynamics = [&](const Vec& s, const Vec& ds) -> Vec {
+      return pl.M * ds.tail(n) + pl.D * s.tail(n) + pl.K * s.head(n);
+    };
+    ff_h = c * (S_h_ * inverse_dynamics(sh, ds_h));
+    ff_r = c * (inverse_dynamics(sr, ds_r) - S_h_ * inverse_dynamics(sr, ds_r));
+  }
+  at(task.ref_h_traj, task.ref_h, t, rh, drh);
+  at(task.ref_r_traj, task.ref_r, t, rr, drr);
+  robot_.set_references(rh, rr);
+  human_.set_references(rh, robot_.gains());
+  human_.set_feedforward(ff_h);
+  costs_.set_refs(rh, rr);
+  s_.ref_h = rh;
+  s_.ref_r = rr;
+  u_r_ff_ = ff_r;
 }
 
 void Stepper::prepare() {
@@ -107,7 +164,10 @@ void Stepper::prepare() {
   s.t = static_cast<double>(k_) * sc_.sim.dt;
   s.z = engine_.z();
   robot_.update(k_, s.t, s.z, u_h_prev_);
-  if (next_change_ < changes_.size() && changes_[next_change_].step == k_) {
+  if (moving_) {
+    if (robot_.gains_changed()) human_.set_robot_gains(robot_.gains());
+    move_references(s.t);
+  } else if (next_change_ < changes_.size() && changes_[next_change_].step == k_) {
     s.ref_h = changes_[next_change_++].ref_h;
     robot_.set_references(s.ref_h, game_.ref_r);
     human_.set_references(s.ref_h, robot_.gains());
@@ -120,6 +180,7 @@ void Stepper::prepare() {
   s.u_h = human_.effort(s.z);
   s.u_h_nominal = human_.nominal(s.z);
   s.u_r = robot_.effort(s.z);
+  if (moving_) s.u_r += u_r_ff_;
   u_h_prev_ = s.u_h;
   s.f_meas = engine_.f_meas();
 }
@@ -185,6 +246,10 @@ LoopResult run_stepped(const SimSetup& sc, const Game& game, RobotPolicy& robot,
 
 LoopResult run_closed_form(const SimSetup& sc, const Game& game, const ControllerGains& robot,
                            Human& human, const LoopOutputs& out) {
+  if (sc.task.moving())
+    throw InputError(
+        "run_closed_form: moving references (task.ref_h / ref_r trajectories) are "
+        "run by the stepped loop");
   const int n = game.dof(), nz = 2 * n;
   const double out_dt = sc.output_dt();
   const long samples = whole_steps(sc.sim.duration, out_dt, "sim.duration");

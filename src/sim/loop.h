@@ -49,6 +49,16 @@ struct RefChange {
 // [1, duration / dt - 1] or not strictly increasing).
 std::vector<RefChange> ref_h_changes(const SimSetup& sc);
 
+// Moving references (task.ref_h / ref_r trajectories, docs/li2019.md "Moving references"):
+// at step k the set-points follow the references sampled at t_k (zero-order hold over the
+// step) and each player adds its share of the feedforward u_ff = M a_s + D v_s + K p_s of its
+// set-point s (evaluated at the step's midpoint t_k + dt / 2, so that the held effort is the
+// step's mean to O(dt^2)): u_h,ff = c S_h f_h, u_r,ff = c S_r f_r with
+// S_h = R_h^-1 (R_h^-1 + R_r^-1)^-1, S_r = I - S_h and c = task.feedforward (default 1).
+// When both players aim at the same trajectory r, f_h = f_r = M a + D v + K p and the
+// reference solves the closed loop (up to the hold's O(dt^2)). The samples carry both
+// references (ref_h, ref_r). run_closed_form does not take moving references.
+
 // The step loop one step at a time: run_stepped drives it with the robot controller's own
 // effort, the Python Env (src/python) with an effort chosen in Python. The constructor
 // prepares step 0 and each advance() the next: step k is robot.update, then (at a RefChange's
@@ -82,6 +92,7 @@ class Stepper {
 
  private:
   void prepare();
+  void move_references(double t);
 
   const SimSetup& sc_;
   const Game& game_;
@@ -95,6 +106,9 @@ class Stepper {
   size_t next_frame_ = 0;
   std::vector<RefChange> changes_;
   size_t next_change_ = 0;
+  bool moving_ = false;
+  Mat S_h_;                   // feedforward split (moving references)
+  Vec u_r_ff_;                // the robot's feedforward this step
   PositionRecord positions_;  // bounded memory: spilled to a temporary file on long runs
   LoopResult result_;
   Sample s_;

@@ -80,6 +80,12 @@ void StepCostIntegrator::set_ref_h(const Vec& ref_h) {
   build_step_forms();
 }
 
+void StepCostIntegrator::set_refs(const Vec& ref_h, const Vec& ref_r) {
+  g_.ref_h = ref_h;
+  g_.ref_r = ref_r;
+  build_step_forms();
+}
+
 StepCostIntegrator::StepCosts StepCostIntegrator::add_step(long k, const Vec& z, const Vec& u_h,
                                                            const Vec& u_r, const Vec& u_h_nominal) {
   const int nz = 2 * n_;

@@ -42,6 +42,8 @@ class StepCostIntegrator {
   StepCosts add_step(long k, const Vec& z, const Vec& u_h, const Vec& u_r, const Vec& u_h_nominal);
   // The human's target is ref_h for the steps added from now on (eqs. 5-6 with r_h(t)).
   void set_ref_h(const Vec& ref_h);
+  // Both targets (moving references: called every step, the targets held over the step).
+  void set_refs(const Vec& ref_h, const Vec& ref_r);
   // Completed windows; windows not reached (a run stopped early) keep what was integrated.
   std::vector<WindowMetrics> windows() const;
   // E_u over everything added so far.

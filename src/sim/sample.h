@@ -16,6 +16,7 @@ struct Sample {
   double alpha = 0.5;  // the Pareto weight used by this row's efforts
   ControllerType active = ControllerType::cgt;  // the controller acting (CSV: its number)
   Vec ref_h;                   // the human's target in force for this row's efforts
+  Vec ref_r;                   // the robot's target in force (moving references only; else empty)
   Vec shared_ref;              // CGT's shared reference z_ref in force (empty under LQR, NCGT);
                                // filled for video frames only
   std::vector<double> q;       // joint positions (MuJoCo engine; empty otherwise)

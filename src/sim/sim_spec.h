@@ -6,10 +6,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "common/reference.h"
 #include "common/types.h"
 #include "controllers/game.h"
 
@@ -23,6 +25,15 @@ struct TaskSpec {
   // constant; task.ref_h before the first entry). Times strictly increasing, each in
   // (0, duration - dt] and on its own step (see ref_h_schedule_step). Empty = no schedule.
   std::vector<std::pair<double, Vec>> ref_h_schedule;
+  // task.ref_h / task.ref_r written as a trajectory (a moving reference): ref_h / ref_r then
+  // hold its state [p; v] at t = 0. The loop moves both players' set-points every step
+  // (docs/li2019.md, "Moving references"); the closed form is not used.
+  std::optional<RefTrajectory> ref_h_traj, ref_r_traj;
+  // task.feedforward, with a moving reference: the players add this fraction (unset: 1) of
+  // u_ff = M a + D v + K p of their set-points, shared between them by their effort weights
+  // (docs/li2019.md); 0 = feedback on the tracking error only (Li et al. 2019).
+  std::optional<double> feedforward;
+  bool moving() const { return ref_h_traj.has_value() || ref_r_traj.has_value(); }
 };
 
 // The step at which a ref_h_schedule entry of time t takes effect: the first sample at or

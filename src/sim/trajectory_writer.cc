@@ -29,6 +29,7 @@ TrajectoryLayout::TrajectoryLayout(const TrajectoryColumns& cols) : cols_(cols) 
     header_.push_back("active");
   }
   if (cols.ref_h) add_group(header_, "refh_", 2 * n);
+  if (cols.ref_r) add_group(header_, "refr_", 2 * n);
   for (size_t i = 0; i < cols.engine_extras.size(); ++i) {
     bool dup = false;
     for (const auto& h : header_) dup = dup || h == cols.engine_extras[i];
@@ -54,6 +55,7 @@ void TrajectoryLayout::append_row(const Sample& s, std::vector<double>& row) con
     row.push_back(static_cast<double>(s.active));
   }
   if (cols_.ref_h) vec(s.ref_h, 2 * n);
+  if (cols_.ref_r) vec(s.ref_r, 2 * n);
   for (int i : extra_index_)
     row.push_back(static_cast<size_t>(i) < s.extras.size() ? s.extras[i] : 0.0);
 }

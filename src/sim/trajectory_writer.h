@@ -24,6 +24,7 @@ struct TrajectoryColumns {
   bool alpha_active = false;               // `alpha`, `active` columns (arbitration/switching)
   std::vector<std::string> engine_extras;  // Engine::extra_columns()
   bool ref_h = false;                      // `refh_1..refh_2n` (task.ref_h_schedule given)
+  bool ref_r = false;                      // `refr_1..refr_2n` (moving references)
 };
 
 // The columns of trajectory.csv and a sample's values in that order (the file and the
