@@ -105,7 +105,7 @@ class DocVisitor final : public FieldVisitor {
                  const Doc& d) override {
     row(k, "vector " + dof_words(size) + " or trajectory",
         pos == 0 ? "all zeros" : code("[" + num(pos) + " (n times), 0 (n times)]"), d,
-        "trajectory: `{kind: sine | multisine | min_jerk | table, ...}` (see below)");
+        "trajectory: `{kind: sine}` (or multisine, min_jerk, table; see below)");
   }
   void vector_schedule(const char* k, std::vector<std::pair<double, Vec>>&, const Size& size,
                        const char* value_name, Range times, const Doc& d) override {

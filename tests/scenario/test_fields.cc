@@ -63,7 +63,7 @@ TEST(ScenarioDoc, EveryKeyHasARow) {
 TEST(ScenarioFields, EveryLeafIsWrittenAndReadBack) {
   const std::string text =
       "plant: {dof: 1}\n"
-      "task: {ref_h_schedule: [[1, [2, 0]]]}\n"
+      "task: {ref_h_schedule: [[1, [2, 0]]], feedforward: 0.5}\n"
       "controller: {alpha: 0.4, arbitration: {gain: 0.03}}\n"
       "human: {belief: {type: lqr, alpha: 0.3}}\n"
       "video: {force_scale: 25}\n";

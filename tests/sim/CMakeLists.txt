@@ -3,3 +3,6 @@ target_link_libraries(test_sim PRIVATE phrisim_sim)
 # task.ref_h_schedule end to end (policies, human, loops, runner).
 phrisim_test(test_ref_schedule test_ref_schedule.cc)
 target_link_libraries(test_ref_schedule PRIVATE phrisim_runner)
+# Moving references (task.ref_h / ref_r trajectories) end to end.
+phrisim_test(test_moving_refs test_moving_refs.cc)
+target_link_libraries(test_moving_refs PRIVATE phrisim_runner)
