@@ -1,0 +1,322 @@
+#include "controllers/human_estimator.h"
+
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+namespace phrisim {
+
+const char* to_string(EstimatorKind k) {
+  switch (k) {
+    case EstimatorKind::rls:
+      return "rls";
+    case EstimatorKind::observer:
+      return "observer";
+    case EstimatorKind::force:
+      return "force";
+  }
+  return "?";
+}
+
+Vec law_setpoint(const Mat& K, const Vec& c) {
+  const Eigen::Index n = K.rows();
+  Vec s = Vec::Zero(K.cols());
+  const Mat Kx = K.leftCols(n);
+  const Eigen::ColPivHouseholderQR<Mat> qr(Kx);
+  if (qr.rank() == n)
+    s.head(n) = qr.solve(c);
+  else
+    s.head(n) = Kx.completeOrthogonalDecomposition().solve(c);
+  return s;
+}
+
+Mat implied_human_cost(const Mat& A, const Mat& B, const Mat& Ph, const Mat& L_r, const Mat& R_h) {
+  const Mat Ac = A - B * L_r;
+  const Mat Rinv_Bt = R_h.size() == 0 ? Mat(B.transpose()) : Mat(R_h.llt().solve(B.transpose()));
+  const Mat Q = -Ac.transpose() * Ph - Ph * Ac + Ph * B * Rinv_Bt * Ph;
+  return 0.5 * (Q + Q.transpose());
+}
+
+namespace {
+
+// The forgetting-weighted information matrix of a regressor and its scaled conditioning.
+class Information {
+ public:
+  explicit Information(Eigen::Index m) : I_(Mat::Zero(m, m)) {}
+  void add(const Vec& phi, double lambda) {
+    I_ *= lambda;
+    I_.noalias() += phi * phi.transpose();
+  }
+  // Smallest over largest eigenvalue of D^-1/2 I D^-1/2 (D = diag I); 0 when a regressor
+  // never moved.
+  double rcond() const {
+    const Vec d = I_.diagonal();
+    if (!(d.minCoeff() > 0)) return 0;
+    const Vec r = d.cwiseSqrt().cwiseInverse();
+    const Mat S = r.asDiagonal() * I_ * r.asDiagonal();
+    const Vec ev = Eigen::SelfAdjointEigenSolver<Mat>(S, Eigen::EigenvaluesOnly).eigenvalues();
+    const double hi = ev.maxCoeff();
+    return hi > 0 ? std::max(0.0, ev.minCoeff()) / hi : 0.0;
+  }
+
+ private:
+  Mat I_;
+};
+
+void check_setup(const EstimatorSpec& spec, const EstimatorSetup& s) {
+  const Eigen::Index ns = s.A.rows(), n = s.B.cols();
+  auto bad = [](const std::string& why) { throw std::invalid_argument("human estimator: " + why); };
+  if (ns < 2 || s.A.cols() != ns || s.B.rows() != ns || n < 1) bad("A, B sizes do not fit");
+  if (s.prior_K.rows() != n || s.prior_K.cols() != ns) bad("the prior gain must be n x 2n");
+  if (s.prior_s.size() != ns) bad("the prior set-point must have 2n entries");
+  if (!s.prior_K.allFinite() || !s.prior_s.allFinite()) bad("the prior has non-finite entries");
+  if (!(s.dt > 0) || !std::isfinite(s.dt)) bad("dt must be positive");
+  if (!(spec.forgetting > 0 && spec.forgetting <= 1)) bad("forgetting must be in (0, 1]");
+  if (!(spec.initial_covariance > 0) || !std::isfinite(spec.initial_covariance))
+    bad("initial_covariance must be positive");
+  if (!(spec.gamma >= 0) || !std::isfinite(spec.gamma)) bad("gamma must be >= 0");
+  if (spec.gamma_matrix.size() > 0 &&
+      (spec.gamma_matrix.rows() != ns || spec.gamma_matrix.cols() != ns ||
+       !spec.gamma_matrix.allFinite()))
+    bad("the adaptation gain matrix must be 2n x 2n and finite");
+  if (spec.observer_gain.size() > 0 &&
+      (spec.observer_gain.rows() != ns || spec.observer_gain.cols() != ns ||
+       !spec.observer_gain.allFinite()))
+    bad("the observer gain must be 2n x 2n and finite");
+  if (!(spec.observer_pole > 0) || !std::isfinite(spec.observer_pole))
+    bad("observer_pole must be positive");
+  if (!(spec.bias_gain >= 0) || !std::isfinite(spec.bias_gain)) bad("bias_gain must be >= 0");
+  if (!std::isfinite(spec.force_gain)) bad("force_gain must be finite");
+  if (!(spec.identifiable_rcond > 0 && spec.identifiable_rcond < 1))
+    bad("identifiable_rcond must be in (0, 1)");
+  if (s.R_h.size() > 0 && (s.R_h.rows() != n || s.R_h.cols() != n)) bad("R_h must be n x n");
+}
+
+bool finite_all(const Vec& z, const Vec& u_h, const Vec& u_r, Eigen::Index ns, Eigen::Index n) {
+  return z.size() == ns && u_h.size() == n && u_r.size() == n && z.allFinite() && u_h.allFinite() &&
+         u_r.allFinite();
+}
+
+class Rls : public HumanEstimator {
+ public:
+  Rls(const EstimatorSpec& spec, const EstimatorSetup& s)
+      : lambda_(spec.forgetting), tol_(spec.identifiable_rcond), info_(s.A.rows() + 1) {
+    const Eigen::Index ns = s.A.rows(), n = s.B.cols();
+    P_ = spec.initial_covariance * Mat::Identity(ns + 1, ns + 1);
+    trace_max_ = P_.trace();
+    theta_ = Mat(ns + 1, n);  // u' = phi' theta, phi = [-z; 1]
+    theta_.topRows(ns) = s.prior_K.transpose();
+    theta_.bottomRows(1) = (s.prior_K * s.prior_s).transpose();
+    phi_ = Vec(ns + 1);
+    refresh();
+  }
+  void add(double, const Vec& z, const Vec& u_h, const Vec& u_r, const Vec&) override {
+    const Eigen::Index ns = theta_.rows() - 1, n = theta_.cols();
+    if (!finite_all(z, u_h, u_r, ns, n)) return;
+    phi_.head(ns) = -z;
+    phi_(ns) = 1.0;
+    const Vec Pphi = P_ * phi_;
+    const double denom_base = phi_.dot(Pphi);
+    double lambda = lambda_;
+    Vec g = Pphi / (lambda + denom_base);
+    Mat Pn = (P_ - g * Pphi.transpose()) / lambda;
+    if (lambda < 1 && Pn.trace() > trace_max_) {  // wind-up guard: no forgetting this step
+      lambda = 1;
+      g = Pphi / (1 + denom_base);
+      Pn = P_ - g * Pphi.transpose();
+    }
+    const Eigen::RowVectorXd err = u_h.transpose() - phi_.transpose() * theta_;
+    theta_.noalias() += g * err;
+    P_ = 0.5 * (Pn + Pn.transpose());
+    info_.add(phi_, lambda);
+    ++samples_;
+    dirty_ = true;
+  }
+  const HumanEstimate& estimate() const override {
+    if (dirty_) refresh();
+    return est_;
+  }
+  EstimatorKind kind() const override { return EstimatorKind::rls; }
+
+ private:
+  void refresh() const {
+    const Eigen::Index ns = theta_.rows() - 1;
+    est_.K_h = theta_.topRows(ns).transpose();
+    est_.c = theta_.bottomRows(1).transpose();
+    est_.s_h = law_setpoint(est_.K_h, est_.c);
+    est_.rcond = info_.rcond();
+    est_.identifiable = est_.rcond > tol_;
+    est_.samples = samples_;
+    dirty_ = false;
+  }
+  double lambda_, tol_, trace_max_ = 0;
+  Mat P_, theta_;
+  Vec phi_;
+  Information info_;
+  long samples_ = 0;
+  mutable HumanEstimate est_;
+  mutable bool dirty_ = true;
+};
+
+class Observer : public HumanEstimator {
+ public:
+  Observer(const EstimatorSpec& spec, const EstimatorSetup& s)
+      : lambda_(spec.forgetting),
+        tol_(spec.identifiable_rcond),
+        bias_gain_(spec.bias_gain),
+        dt_(s.dt),
+        info_(s.A.rows() + 1) {
+    const Eigen::Index ns = s.A.rows(), n = s.B.cols();
+    B_ = s.B;
+    Rh_inv_ = s.R_h.size() == 0 ? Mat(Mat::Identity(n, n)) : Mat(s.R_h.inverse());
+    G_ = spec.gamma_matrix.size() > 0 ? spec.gamma_matrix : Mat(spec.gamma * Mat::Identity(ns, ns));
+    const Mat Gam = spec.observer_gain.size() > 0 ? spec.observer_gain
+                                                  : Mat(spec.observer_pole * Mat::Identity(ns, ns));
+    // Exact ZOH of [A, B, Gam] over dt: Phi, and the integrals of e^(A s) times B and Gam.
+    Mat F = Mat::Zero(ns + n + ns, ns + n + ns);
+    F.topLeftCorner(ns, ns) = s.A;
+    F.block(0, ns, ns, n) = s.B;
+    F.block(0, ns + n, ns, ns) = Gam;
+    const Mat E = (F * s.dt).exp();
+    Phi_ = E.topLeftCorner(ns, ns);
+    Bd_ = E.block(0, ns, ns, n);
+    Gd_ = E.block(0, ns + n, ns, ns);
+    // Actuated rows: those where B is non-zero (the velocity rows of the impedance plant).
+    actuated_.assign(ns, false);
+    for (Eigen::Index i = 0; i < ns; ++i) actuated_[i] = B_.row(i).norm() > 0;
+    // Ph consistent with the prior: R_h^-1 B' Ph = K, symmetric, zero elsewhere.
+    Ph_ = prior_ph(s.prior_K);
+    cb_ = s.prior_K * s.prior_s;  // with z_ref = 0: u = -K z + c
+    have_x_ = false;
+    xh_ = Vec::Zero(ns);
+    z_ref_last_ = Vec::Zero(ns);
+    phi_ = Vec(ns + 1);
+    refresh();
+  }
+  void add(double, const Vec& z, const Vec& u_h, const Vec& u_r, const Vec& z_ref) override {
+    const Eigen::Index ns = Ph_.rows(), n = B_.cols();
+    if (!finite_all(z, u_h, u_r, ns, n)) return;
+    const Vec zr = z_ref.size() == ns && z_ref.allFinite() ? z_ref : Vec(Vec::Zero(ns));
+    if (!have_x_) {
+      xh_ = z;  // the observer starts on the measured state
+      have_x_ = true;
+    }
+    const Vec e = z - zr;
+    const Vec xt = xh_ - z;  // observer error at t_k
+    const Mat L = Rh_inv_ * B_.transpose() * Ph_;
+    const Vec uh_est = -L * e + cb_;
+    // Observer step (exact ZOH with z held), then the gradient steps at t_k's values.
+    xh_ = Phi_ * xh_ + Bd_ * (u_r + uh_est) - Gd_ * xt;
+    Ph_.noalias() += dt_ * G_ * xt * e.transpose();
+    symmetrise();
+    if (bias_gain_ > 0) cb_.noalias() -= dt_ * bias_gain_ * (B_.transpose() * xt);
+    phi_.head(ns) = e;
+    phi_(ns) = 1.0;
+    info_.add(phi_, lambda_);
+    z_ref_last_ = zr;
+    ++samples_;
+    dirty_ = true;
+  }
+  const HumanEstimate& estimate() const override {
+    if (dirty_) refresh();
+    return est_;
+  }
+  EstimatorKind kind() const override { return EstimatorKind::observer; }
+
+ private:
+  Mat prior_ph(const Mat& K) const {
+    const Eigen::Index ns = K.cols();
+    // Solve R_h^-1 B' Ph = K on the actuated rows: B_a' Ph_a = R_h K (B_a square).
+    std::vector<Eigen::Index> rows;
+    for (Eigen::Index i = 0; i < ns; ++i)
+      if (actuated_[i]) rows.push_back(i);
+    Mat P = Mat::Zero(ns, ns);
+    const Eigen::Index na = static_cast<Eigen::Index>(rows.size());
+    Mat Ba(na, B_.cols());
+    for (Eigen::Index r = 0; r < na; ++r) Ba.row(r) = B_.row(rows[r]);
+    const Mat Pa = Ba.transpose().completeOrthogonalDecomposition().solve(
+        Mat(Rh_inv_.inverse() * K));  // na x ns
+    for (Eigen::Index r = 0; r < na; ++r) P.row(rows[r]) = Pa.row(r);
+    return sym_keep_actuated(P);
+  }
+  // Symmetric, the actuated rows' entries kept: P(i, j) for actuated i and unactuated j is
+  // mirrored to P(j, i); blocks among actuated (or among unactuated) rows are averaged.
+  Mat sym_keep_actuated(const Mat& P) const {
+    const Eigen::Index ns = P.rows();
+    Mat S = P;
+    for (Eigen::Index i = 0; i < ns; ++i)
+      for (Eigen::Index j = 0; j < ns; ++j) {
+        if (actuated_[i] == actuated_[j])
+          S(i, j) = 0.5 * (P(i, j) + P(j, i));
+        else if (!actuated_[i])
+          S(i, j) = P(j, i);
+      }
+    return S;
+  }
+  void symmetrise() { Ph_ = sym_keep_actuated(Ph_); }
+  void refresh() const {
+    const Mat L = Rh_inv_ * B_.transpose() * Ph_;
+    est_.K_h = L;
+    est_.c = L * z_ref_last_ + cb_;
+    est_.s_h = law_setpoint(est_.K_h, est_.c);
+    est_.Ph = Ph_;
+    est_.rcond = info_.rcond();
+    est_.identifiable = est_.rcond > tol_;
+    est_.samples = samples_;
+    dirty_ = false;
+  }
+  double lambda_, tol_, bias_gain_, dt_;
+  Mat B_, Rh_inv_, G_, Phi_, Bd_, Gd_, Ph_;
+  std::vector<bool> actuated_;
+  Vec cb_, xh_, z_ref_last_, phi_;
+  bool have_x_ = false;
+  Information info_;
+  long samples_ = 0;
+  mutable HumanEstimate est_;
+  mutable bool dirty_ = true;
+};
+
+class ForceTarget : public HumanEstimator {
+ public:
+  ForceTarget(const EstimatorSpec& spec, const EstimatorSetup& s) : k_(spec.force_gain), dt_(s.dt) {
+    est_.K_h = s.prior_K;
+    est_.s_h = s.prior_s;
+    est_.s_h.tail(s.prior_s.size() - s.B.cols()).setZero();
+    est_.c = est_.K_h * est_.s_h;
+  }
+  void add(double, const Vec& z, const Vec& u_h, const Vec& u_r, const Vec&) override {
+    const Eigen::Index n = est_.K_h.rows();
+    if (!finite_all(z, u_h, u_r, est_.K_h.cols(), n)) return;
+    est_.s_h.head(n) += dt_ * k_ * u_h;
+    est_.c = est_.K_h * est_.s_h;
+    if (u_h.cwiseAbs().maxCoeff() > 0) est_.identifiable = true;  // the target has moved
+    est_.rcond = est_.identifiable ? 1.0 : 0.0;
+    ++est_.samples;
+  }
+  const HumanEstimate& estimate() const override { return est_; }
+  EstimatorKind kind() const override { return EstimatorKind::force; }
+
+ private:
+  double k_, dt_;
+  HumanEstimate est_;
+};
+
+}  // namespace
+
+std::unique_ptr<HumanEstimator> make_human_estimator(const EstimatorSpec& spec,
+                                                     const EstimatorSetup& setup) {
+  check_setup(spec, setup);
+  switch (spec.kind) {
+    case EstimatorKind::rls:
+      return std::make_unique<Rls>(spec, setup);
+    case EstimatorKind::observer:
+      return std::make_unique<Observer>(spec, setup);
+    case EstimatorKind::force:
+      return std::make_unique<ForceTarget>(spec, setup);
+  }
+  throw std::invalid_argument("human estimator: unknown kind");
+}
+
+}  // namespace phrisim

@@ -1,0 +1,92 @@
+// Online estimation of the human's control law from what a robot sees (interface.md "What the
+// robot knows about the human"): the state z, the measured human force f_meas and the robot's
+// own effort u_r. The law estimated is u_h = -K_h z + c (set-point s_h = [K_x^-1 c; 0], K_x the
+// position block of K_h), or for a moving reference u_h = -L_h (z - z_ref(t)) + c_b.
+// Eigen only: an estimator sees vectors, never an engine or a scenario.
+//
+// Kinds:
+//  rls      recursive least squares on u_h = -K_h z + c, regressor phi = [-z; 1], exponential
+//           forgetting lambda; covariance wind-up guard: when forgetting would take trace(P)
+//           above its initial value (data that stop exciting, e.g. at rest) the step is taken
+//           with lambda = 1. Exact for noise-free data once the regressors span R^(2n+1).
+//  observer Li et al. 2019: a state observer xh' = A xh + B (u_r + uh_est) - Gamma (xh - z),
+//           uh_est = -L_h e + c_b, e = z - z_ref, and the gradient update Ph' = G (xh - z) e',
+//           L_h = R_h^-1 B' Ph (R_h = I: Li's L_h = B' Ph), c_b' = -g_c B' (xh - z). Discretised
+//           with the plant's exact zero-order hold (Phi = e^(A dt)), so on the linear engine the
+//           observer error is exactly 0 at the true law. Ph is kept symmetric with its actuated
+//           rows (those B reaches) authoritative, as Li's reference code does.
+//  force    the authors' baseline: the target moves along the integrated measured force,
+//           s_x' = k_f f_meas; K_h stays the prior.
+// Identifiability (every kind): the forgetting-weighted information matrix of the regressors
+// (rls: [-z; 1]; observer: [e; 1]; force: none), scaled to unit diagonal; identifiable while
+// its smallest eigenvalue over its largest exceeds `identifiable_rcond`.
+#pragma once
+#include <memory>
+#include <string>
+
+#include "common/types.h"
+
+namespace phrisim {
+
+enum class EstimatorKind { rls, observer, force };
+const char* to_string(EstimatorKind k);  // "rls" | "observer" | "force"
+
+struct EstimatorSpec {
+  EstimatorKind kind = EstimatorKind::rls;
+  double forgetting = 0.998;        // lambda in (0, 1] per sample (rls, and the information matrix)
+  double initial_covariance = 1e4;  // rls: P0 = this * I
+  // observer: the adaptation gain G = gamma * I (2n x 2n), or gamma_matrix when given.
+  double gamma = 1.0;
+  Mat gamma_matrix;
+  Mat observer_gain;          // observer: Gamma (2n x 2n); empty = observer_pole * I
+  double observer_pole = 20;  // 1/s
+  double bias_gain = 0;       // observer: g_c (0: no intercept, Li's original law)
+  double force_gain = 0.001;  // force: k_f, m/(N s)
+  double identifiable_rcond = 1e-6;
+};
+
+// The law as estimated: u_h = -K_h z + c.
+struct HumanEstimate {
+  Mat K_h;  // n x 2n
+  Vec c;    // n
+  Vec s_h;  // 2n: [K_x^-1 c; 0] (K_x: the position block; least squares if singular)
+  Mat Ph;   // observer: the 2n x 2n estimate Ph_est (L_h = R_h^-1 B' Ph); empty otherwise
+  bool identifiable = false;  // the information matrix is well conditioned now
+  double rcond = 0;           // its scaled smallest / largest eigenvalue
+  long samples = 0;
+};
+
+class HumanEstimator {
+ public:
+  virtual ~HumanEstimator() = default;
+  // One sample: over [t, t + dt) the human applied u_h (as measured: f_meas) at the state z,
+  // the robot applied u_r. z_ref: the reference state the observer's error e = z - z_ref is
+  // taken against (empty = zero; rls and force ignore it). Non-finite inputs are skipped.
+  virtual void add(double t, const Vec& z, const Vec& u_h, const Vec& u_r,
+                   const Vec& z_ref = Vec()) = 0;
+  // The estimate after the samples so far (K_h and c at the prior before any).
+  virtual const HumanEstimate& estimate() const = 0;
+  virtual EstimatorKind kind() const = 0;
+};
+
+// The plant the estimator assumes (observer: z' = A z + B (u_h + u_r), exact ZOH with step dt)
+// and its first guess. Throws std::invalid_argument for sizes that do not fit or a bad spec
+// (forgetting outside (0, 1], non-positive covariance, gains, dt).
+struct EstimatorSetup {
+  Mat A, B;  // 2n x 2n, 2n x n
+  Mat R_h;   // n x n, the observer's L_h = R_h^-1 B' Ph (empty = I)
+  double dt = 0.001;
+  Mat prior_K;  // n x 2n
+  Vec prior_s;  // 2n: the prior set-point (c = K s)
+};
+std::unique_ptr<HumanEstimator> make_human_estimator(const EstimatorSpec& spec,
+                                                     const EstimatorSetup& setup);
+
+// [K_x^-1 c; 0] for a set-point law u = -K z + c (least squares when K_x is singular).
+Vec law_setpoint(const Mat& K, const Vec& c);
+
+// The human's cost implied by the observer's Ph (Li et al. 2019, sharing rule):
+// Qh_est = -Ac' Ph - Ph Ac + Ph B R_h^-1 B' Ph with Ac = A - B L_r.
+Mat implied_human_cost(const Mat& A, const Mat& B, const Mat& Ph, const Mat& L_r, const Mat& R_h);
+
+}  // namespace phrisim
