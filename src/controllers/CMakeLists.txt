@@ -7,4 +7,6 @@ target_include_directories(phrisim_controllers PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(phrisim_controllers
   PUBLIC phrisim_common Eigen3::Eigen
   PRIVATE ${SLICOT_LIBRARY} PkgConfig::LAPACKE LAPACK::LAPACK gfortran)
+# Li et al. 2019's sharing rule (controller.sharing).
+target_sources(phrisim_controllers PRIVATE sharing.cc)
 phrisim_warnings(phrisim_controllers)

@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/types.h"
 #include "controllers/game.h"
 
 namespace phrisim {
@@ -28,6 +29,20 @@ struct SwitchingSpec {
   double blend = 0.1;        // s
 };
 
+// controller.sharing (Li et al. 2019's sharing rule, docs/li2019.md): the robot estimates the
+// human's Ph with Li's observer and re-solves its gain every update_period with the weight
+// Q_r = C(t) - Qh_est. NCGT only.
+struct SharingSpec {
+  bool enabled = false;  // true when controller.sharing is given
+  Mat C;                 // 2n x 2n, the total weight at t = 0
+  // [[t, diag(C)], ...]: C = diag(...) from t on (piecewise constant; C before the first).
+  std::vector<std::pair<double, Vec>> C_schedule;
+  double update_period = 0.001;  // s, a whole multiple of sim.dt
+  std::string human = "nash";    // the ideal human's law: nash (fixed) | best_response
+  Mat gamma;                     // 2n x 2n: the observer's adaptation gain
+  Mat observer_gain;             // 2n x 2n: the observer's Gamma
+};
+
 struct ControllerSpec {
   // With switching: the controller active at t = 0 (human leads iff alpha >= threshold).
   ControllerType type = ControllerType::cgt;
@@ -36,6 +51,7 @@ struct ControllerSpec {
   std::vector<std::pair<double, double>> alpha_schedule;  // [[t, alpha], ...]; empty = constant
   ArbitrationSpec arbitration;
   SwitchingSpec switch_spec;
+  SharingSpec sharing;
 };
 
 }  // namespace phrisim

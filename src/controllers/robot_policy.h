@@ -36,6 +36,10 @@ class RobotPolicy {
   // True when the gains never change (the set-points may follow set_references): the closed
   // loop is then piecewise affine LTI and may be solved in closed form.
   virtual bool fixed() const = 0;
+  // Columns the policy adds to trajectory.csv (after the engine's) and their values now, in
+  // that order (e.g. the sharing rule's current gain kr_<i>_<j>); none by default.
+  virtual std::vector<std::string> extra_columns() const { return {}; }
+  virtual void extra_values(std::vector<double>& /*out*/) const {}
 };
 
 // Constant gains: u_r = -K_r (z - s_r).

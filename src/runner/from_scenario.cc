@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "common/error.h"
+#include "controllers/sharing.h"
 #include "io/ioc_csv.h"
 #include "scenario/ioc_fit_file.h"
 
@@ -11,6 +12,7 @@ namespace phrisim {
 
 std::unique_ptr<RobotPolicy> make_robot_policy(const Scenario& sc, const Game& g,
                                                const GainTableOptions& opt) {
+  if (sc.controller.sharing.enabled) return make_sharing_policy(sc.controller, g, sc.sim.dt);
   std::vector<Vec> later_ref_h;
   for (const auto& entry : sc.task.ref_h_schedule) later_ref_h.push_back(entry.second);
   return make_robot_policy(sc.controller, g, sc.sim.dt, later_ref_h, opt);

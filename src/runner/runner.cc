@@ -230,6 +230,7 @@ PointOutcome simulate_point(const ScenarioPoint& point, const RunOptions& opt,
     cols.ref_h = !sc.task.ref_h_schedule.empty();
     if (sc.task.moving()) cols.ref_h = cols.ref_r = true;  // moving references
     cols.engine_extras = sim.engine->extra_columns();
+    for (const std::string& c : sim.policy->extra_columns()) cols.engine_extras.push_back(c);
     const std::unique_ptr<TrajectorySink> traj = open_trajectory(cols);
     std::unique_ptr<VideoRecorder> video;
     LoopOutputs out;

@@ -124,7 +124,32 @@ void visit_switching(FieldVisitor& v, SwitchingSpec& s) {
   });
 }
 
-void visit_controller(FieldVisitor& v, ControllerSpec& c) {
+void visit_sharing(FieldVisitor& v, SharingSpec& s, const ControllerSpec& c, int n) {
+  const Size n2 = state_size(n);
+  v.matrix("C", s.C, n2, Definite::psd, 1.0, 0.0,
+           {"", "the total weight: the robot's is Q_r = C - Qh_est"});
+  v.vector_schedule("C_schedule", s.C_schedule, n2, "diag(C)", Range::positive,
+                    {"s", "C = diag(...) from each t on (piecewise constant)", "`[]` (none)"});
+  v.number("update_period", s.update_period, Range::positive, Inf::no,
+           {"s", "how often the robot re-solves its gain; a whole multiple of sim.dt"});
+  v.choice("human", s.human, {"nash", "best_response"},
+           {"",
+            "the ideal human's law: the Nash gain at t = 0, or the best response to the "
+            "robot's current gain"});
+  v.matrix("gamma", s.gamma, n2, Definite::psd, 1.0, 1.0,
+           {"", "the observer's adaptation gain (Li: alpha)"});
+  v.matrix("observer_gain", s.observer_gain, n2, Definite::psd, 20.0, 20.0,
+           {"1/s", "the observer's Gamma"});
+  v.check([&](const CheckContext& k) {
+    if (c.type != ControllerType::ncgt || c.switching || c.arbitration.enabled ||
+        !c.alpha_schedule.empty())
+      k.fail(k.section_node(),
+             "controller.sharing needs controller.type: ncgt with a number alpha (no "
+             "arbitration or switching)");
+  });
+}
+
+void visit_controller(FieldVisitor& v, ControllerSpec& c, int n) {
   std::string type = c.switching ? "switching" : to_string(c.type);
   v.choice("type", type, {"cgt", "lqr", "ncgt", "switching"},
            {"", "with `switching` the typed type is the controller active at t = 0"});
@@ -140,6 +165,10 @@ void visit_controller(FieldVisitor& v, ControllerSpec& c) {
                      [&] { visit_arbitration(v, c.arbitration, c); });
   v.section("switching", {"", "used when `type: switching`"},
             [&] { visit_switching(v, c.switch_spec); });
+  v.optional_section(
+      "sharing", c.sharing.enabled,
+      {"", "Li et al. 2019's sharing rule (docs/li2019.md); needs `type: ncgt`", "absent"},
+      [&] { visit_sharing(v, c.sharing, c, n); });
   v.check([&](const CheckContext& k) {
     const SwitchingSpec& S = c.switch_spec;
     if (c.switching && S.human_leads == S.robot_leads)
@@ -413,7 +442,7 @@ void visit_scenario(FieldVisitor& v, Scenario& s) {
   v.section("plant", {}, [&] { visit_plant(v, s.plant); });
   v.section("task", {}, [&] { visit_task(v, s.task, s.dof()); });
   v.section("weights", {}, [&] { visit_weights(v, s.weights, s.dof()); });
-  v.section("controller", {}, [&] { visit_controller(v, s.controller); });
+  v.section("controller", {}, [&] { visit_controller(v, s.controller, s.dof()); });
   v.section("human", {}, [&] { visit_human(v, s.human); });
   v.section("sim", {}, [&] { visit_sim(v, s.sim, s.dof()); });
   v.section("metrics", {}, [&] { visit_metrics(v, s.metrics, s.sim.duration); });

@@ -195,6 +195,7 @@ bool Stepper::advance(const Vec& u_r) {
     s.q = engine_.joint_positions();
     s.extras.clear();
     engine_.extra_values(s.extras);
+    robot_.extra_values(s.extras);  // the policy's columns (none for most)
   }
   if (is_frame) set_shared_ref(s, robot_.gains());
   if (is_output) {
