@@ -37,10 +37,11 @@ struct SharingSpec {
   Mat C;                 // 2n x 2n, the total weight at t = 0
   // [[t, diag(C)], ...]: C = diag(...) from t on (piecewise constant; C before the first).
   std::vector<std::pair<double, Vec>> C_schedule;
-  double update_period = 0.001;  // s, a whole multiple of sim.dt
-  std::string human = "nash";    // the ideal human's law: nash (fixed) | best_response
-  Mat gamma;                     // 2n x 2n: the observer's adaptation gain
-  Mat observer_gain;             // 2n x 2n: the observer's Gamma
+  double update_period = 0.001;     // s, a whole multiple of sim.dt
+  std::string human = "nash";       // the ideal human's law: nash (fixed) | best_response
+  std::string qh_est = "diagonal";  // Qh_est as used in Q_r: diagonal (Li's code) | full
+  Mat gamma;                        // 2n x 2n: the observer's adaptation gain
+  Mat observer_gain;                // 2n x 2n: the observer's Gamma
 };
 
 struct ControllerSpec {

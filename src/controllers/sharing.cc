@@ -117,7 +117,9 @@ class SharingPolicy : public RobotPolicy {
     Lh_est_ = Rh_.llt().solve(B_.transpose() * Ph);
     const Mat Kr_now = first_ ? Mat::Zero(B_.cols(), A_.rows()) : gains_.K_r;
     const Mat Qh_est = implied_human_cost(A_, B_, Ph, Kr_now, Rh_);
-    Mat Qr = C_at(t) - Qh_est;
+    // Li's reference code keeps the diagonal of Qh_est (qh_est: diagonal, the default).
+    const Mat Qh_used = spec_.qh_est == "full" ? Qh_est : Mat(Qh_est.diagonal().asDiagonal());
+    Mat Qr = C_at(t) - Qh_used;
     Qr = 0.5 * (Qr + Qr.transpose());
     // phrisim's CARE needs Q_r >= 0 (Li's code hands an indefinite one to scipy): an
     // indefinite C - Qh_est is projected onto the PSD cone (negative eigenvalues set to 0) and

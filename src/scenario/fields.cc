@@ -136,6 +136,8 @@ void visit_sharing(FieldVisitor& v, SharingSpec& s, const ControllerSpec& c, int
            {"",
             "the ideal human's law: the Nash gain at t = 0, or the best response to the "
             "robot's current gain"});
+  v.choice("qh_est", s.qh_est, {"diagonal", "full"},
+           {"", "the part of Qh_est that Q_r = C - Qh_est uses (Li's code: the diagonal)"});
   v.matrix("gamma", s.gamma, n2, Definite::psd, 1.0, 1.0,
            {"", "the observer's adaptation gain (Li: alpha)"});
   v.matrix("observer_gain", s.observer_gain, n2, Definite::psd, 20.0, 20.0,

@@ -70,21 +70,33 @@ TEST(ScenarioFields, EveryLeafIsWrittenAndReadBack) {
   const LoadedScenario l = load_scenario_text(text, "every_leaf.yaml");
   const std::string& y = l.points.at(0).resolved_yaml();
   const scenario_detail::YNode tree = scenario_detail::parse_yaml(y, "resolved", true);
+  // Keys that exclude some of the above (controller.sharing needs an NCGT game without
+  // arbitration) are turned on in a second scenario; every leaf is in one of the two.
+  const std::string text2 =
+      "plant: {dof: 1}\n"
+      "controller: {type: ncgt, sharing: {C: [1, 1], C_schedule: [[1, [2, 2]]]}}\n";
+  const LoadedScenario l2 = load_scenario_text(text2, "every_leaf2.yaml");
+  const std::string& y2 = l2.points.at(0).resolved_yaml();
+  const scenario_detail::YNode tree2 = scenario_detail::parse_yaml(y2, "resolved2", true);
+  EXPECT_NE(y2.find("C_schedule: [[1, [2, 2]]]"), std::string::npos) << y2;
   size_t leaves = 0;
-  std::function<void(const KeySpec&, const scenario_detail::YNode&, const std::string&)> walk =
-      [&](const KeySpec& spec, const scenario_detail::YNode& node, const std::string& path) {
+  std::function<void(const KeySpec&, const scenario_detail::YNode*, const scenario_detail::YNode*,
+                     const std::string&)>
+      walk = [&](const KeySpec& spec, const scenario_detail::YNode* node,
+                 const scenario_detail::YNode* node2, const std::string& path) {
         for (const KeySpec& c : spec.children) {
           if (c.loader_only) continue;
           const std::string p = path.empty() ? c.name : path + "." + c.name;
-          const scenario_detail::YNode* n = node.find(c.name);
-          ASSERT_NE(n, nullptr) << p << " is not in the resolved YAML:\n" << y;
+          const scenario_detail::YNode* n = node ? node->find(c.name) : nullptr;
+          const scenario_detail::YNode* n2 = node2 ? node2->find(c.name) : nullptr;
+          ASSERT_TRUE(n || n2) << p << " is not in the resolved YAML:\n" << y << "\n" << y2;
           if (c.section())
-            walk(c, *n, p);
+            walk(c, n, n2, p);
           else
             ++leaves;
         }
       };
-  walk(scenario_detail::scenario_schema(), tree, "");
+  walk(scenario_detail::scenario_schema(), &tree, &tree2, "");
   EXPECT_GT(leaves, 60u);
   EXPECT_NE(y.find("belief: {type: lqr, alpha: 0.3}"), std::string::npos) << y;
   EXPECT_NE(y.find("ref_h_schedule: [[1, [2, 0]]]"), std::string::npos) << y;

@@ -6,3 +6,6 @@ target_link_libraries(test_ref_schedule PRIVATE phrisim_runner)
 # Moving references (task.ref_h / ref_r trajectories) end to end.
 phrisim_test(test_moving_refs test_moving_refs.cc)
 target_link_libraries(test_moving_refs PRIVATE phrisim_runner)
+# scenarios/li2019: Li et al. 2019's Nash gains and the sharing rule's convergence.
+phrisim_test(test_li2019 test_li2019.cc)
+target_link_libraries(test_li2019 PRIVATE phrisim_runner)
