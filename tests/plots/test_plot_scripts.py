@@ -16,6 +16,7 @@ SCRIPTS = {  # script: the arguments of a call whose results folder does not exi
     "plot_six_dof.py": ["missing", "missing_linear"],
     "plot_batch.py": ["missing", "fig4"],
     "plot_beyond.py": ["--phrisim", "missing/phrisim", "--results", "missing"],
+    "plot_li2019.py": ["--phrisim", "missing/phrisim", "--results", "missing"],
 }
 
 
