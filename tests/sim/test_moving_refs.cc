@@ -302,3 +302,40 @@ TEST(MovingRefs, FeedforwardZeroIsFeedbackOnTheErrorOnly) {
 
 }  // namespace
 }  // namespace phrisim
+
+namespace phrisim {
+namespace {
+
+TEST(MovingRefs, TheUr5TracksASineToUnderAMillimetre) {
+  // The paper's UR5 experiment (admittance along x), both partners on a 5 cm, 0.2 Hz sine with
+  // the feedforward: the engine's joint-space dynamics and controller are not the linear plant,
+  // yet the end effector stays within 1 mm of the reference.
+  const double w = 2 * kPi * 0.2;
+  const std::string text = std::string("extends: ") + PHRISIM_SOURCE_DIR +
+                           "/scenarios/ur5/experiment.yaml\n"
+                           "task: {z0: [0, " +
+                           std::to_string(0.05 * w) +
+                           "], ref_h: {kind: sine, amplitude: 0.05, frequency: 0.2}, ref_r: "
+                           "{kind: sine, amplitude: 0.05, frequency: 0.2}}\n"
+                           "sim: {duration: 5}\nmetrics: {windows: [5]}\n"
+                           "sweep: {controller.type: [cgt, ncgt], controller.alpha: [0.5]}\n";
+  const LoadedScenario l = load_scenario_text(text, "ur5_sine.yaml");
+  ASSERT_EQ(l.points.size(), 2u);
+  for (const ScenarioPoint& p : l.points) {
+    Simulation sim(p.scenario, RunOptions{});
+    double worst = 0;
+    size_t n = 0;
+    LoopOutputs out;
+    out.on_output = [&](const Sample& s) {
+      worst = std::max(worst, std::abs(s.z(0) - 0.05 * std::sin(w * s.t)));
+      ++n;
+    };
+    const LoopResult r = sim.run(p.scenario, out);
+    ASSERT_TRUE(r.ok) << r.reason;
+    EXPECT_EQ(n, 5001u);
+    EXPECT_LT(worst, 1e-3) << p.folder;
+  }
+}
+
+}  // namespace
+}  // namespace phrisim
