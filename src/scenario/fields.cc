@@ -64,9 +64,10 @@ void visit_task(FieldVisitor& v, TaskSpec& t, int n) {
   v.vector_schedule("ref_h_schedule", t.ref_h_schedule, n2, "ref_h", Range::positive,
                     {"s; m, m/s", "the human's target from each t on (see below)", "`[]` (none)"});
   v.check([&](const CheckContext& k) {
-    if (t.ref_h_traj && !t.ref_h_schedule.empty())
+    if (t.moving() && !t.ref_h_schedule.empty())
       k.fail(k.node("ref_h_schedule"),
-             "task.ref_h_schedule cannot be combined with a moving task.ref_h (a trajectory)");
+             "task.ref_h_schedule cannot be combined with a moving task.ref_h or task.ref_r "
+             "(a trajectory)");
   });
 }
 
