@@ -35,8 +35,8 @@ struct SwitchingSpec {
 struct SharingSpec {
   bool enabled = false;  // true when controller.sharing is given
   Mat C;                 // 2n x 2n, the total weight at t = 0
-  // [[t, diag(C)], ...]: C = diag(...) from t on (piecewise constant; C before the first).
-  std::vector<std::pair<double, Vec>> C_schedule;
+  // [[t, C], ...]: C from t on (piecewise constant; `C` before the first).
+  std::vector<std::pair<double, Mat>> C_schedule;
   double update_period = 0.001;     // s, a whole multiple of sim.dt
   std::string human = "nash";       // the ideal human's law: nash (fixed) | best_response
   std::string qh_est = "diagonal";  // Qh_est as used in Q_r: diagonal (Li's code) | full

@@ -25,8 +25,8 @@ class SharingPolicy : public RobotPolicy {
     if (s.C.rows() != ns || s.C.cols() != ns)
       bad("C must be " + std::to_string(ns) + " x " + std::to_string(ns));
     for (const auto& [t, d] : s.C_schedule)
-      if (d.size() != ns || !std::isfinite(t))
-        bad("C_schedule entries need diag(C) of " + std::to_string(ns) + " numbers");
+      if (d.rows() != ns || d.cols() != ns || !std::isfinite(t))
+        bad("C_schedule entries need a " + std::to_string(ns) + " x " + std::to_string(ns) + " C");
     const double m = s.update_period / dt;
     period_ = std::lround(m);
     if (!(period_ >= 1) || std::abs(m - static_cast<double>(period_)) > 1e-9 * m)
@@ -105,7 +105,7 @@ class SharingPolicy : public RobotPolicy {
   Mat C_at(double t) const {
     Mat C = spec_.C;
     for (const auto& [ti, d] : spec_.C_schedule)
-      if (t >= ti - 1e-12) C = d.asDiagonal();
+      if (t >= ti - 1e-12) C = d;
     return C;
   }
   // The sharing rule's solve at time t: the estimate now, Q_r = C(t) - Qh_est, the robot's

@@ -334,7 +334,10 @@ class Converter {
              const std::string& size_why, Definite def, const Mat& fallback) const {
     const YNode* n = get(map, key);
     if (!n) return fallback;
-    const std::string path = sec + "." + key;
+    return matrix(n, sec + "." + key, size, size_why, def);
+  }
+  Mat matrix(const YNode* n, const std::string& path, int size, const std::string& size_why,
+             Definite def) const {
     const char* need = def == Definite::spd ? "positive definite" : "positive semidefinite";
     const Range entry_range = def == Definite::spd ? Range::positive : Range::nonneg;
     const std::string shape = " (expected " + dims(size, size) + ": " + size_why + ")";
@@ -474,6 +477,21 @@ class LoadVisitor final : public FieldVisitor, public CheckContext {
   }
   void reference(const char* key, Vec& v, std::optional<RefTrajectory>& traj, const Size& size,
                  double pos, const Doc&) override;
+  void matrix_schedule(const char* key, std::vector<std::pair<double, Mat>>& x, const Size& size,
+                       Definite d, const char* value_name, Range times, const Doc&) override {
+    const YNode* sch = get(key);
+    if (!sch) return;
+    const std::string p = key_path(key);
+    if (!sch->is_seq())
+      c_.fail(sch->loc, p + ": expected a list of [t, " + std::string(value_name) +
+                            "] pairs ([] for none), got " + describe(*sch));
+    x.clear();
+    c_.schedule(
+        *sch, p, value_name, times, [&](double t, const YNode& pair, const std::string& entry) {
+          x.emplace_back(
+              t, c_.matrix(&pair.items[1], entry + " " + value_name, size.rows, size.why, d));
+        });
+  }
   void vector_schedule(const char* key, std::vector<std::pair<double, Vec>>& x, const Size& size,
                        const char* value_name, Range times, const Doc&) override;
   void number_or_schedule(const char* key, double& x,

@@ -143,6 +143,10 @@ class EmitVisitor final : public FieldVisitor {
                  const Doc&) override {
     put(k, traj ? trajectory(*traj) : vec(v));
   }
+  void matrix_schedule(const char* k, std::vector<std::pair<double, Mat>>& x, const Size&, Definite,
+                       const char*, Range, const Doc&) override {
+    if (!x.empty()) put(k, schedule(x, mat));  // written only when given
+  }
   void vector_schedule(const char* k, std::vector<std::pair<double, Vec>>& x, const Size&,
                        const char*, Range, const Doc&) override {
     if (!x.empty()) put(k, schedule(x, vec));  // written only when given
@@ -235,6 +239,12 @@ class CollectVisitor final : public FieldVisitor {
   void reference(const char* k, Vec& v, std::optional<RefTrajectory>& traj, const Size&, double,
                  const Doc&) override {
     put(k, traj ? bytes_of(v) + bytes_of_traj(*traj) : bytes_of(v));
+  }
+  void matrix_schedule(const char* k, std::vector<std::pair<double, Mat>>& x, const Size&, Definite,
+                       const char*, Range, const Doc&) override {
+    std::string b = bytes_of(x.size());
+    for (const auto& [t, m] : x) b += bytes_of(t) + bytes_of(m);
+    put(k, b);
   }
   void vector_schedule(const char* k, std::vector<std::pair<double, Vec>>& x, const Size&,
                        const char*, Range, const Doc&) override {

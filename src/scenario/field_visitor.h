@@ -112,6 +112,11 @@ class FieldVisitor {
   // table, ...} (common/reference.h): `traj` is set and `v` is its state at t = 0.
   virtual void reference(const char* key, Vec& v, std::optional<RefTrajectory>& traj,
                          const Size& size, double pos, const Doc& doc) = 0;
+  // [[t, matrix], ...] (each a matrix as `matrix` reads it) with times in `times` strictly
+  // increasing; emitted only when non-empty.
+  virtual void matrix_schedule(const char* key, std::vector<std::pair<double, Mat>>& x,
+                               const Size& size, Definite d, const char* value_name, Range times,
+                               const Doc& doc) = 0;
   // [[t, vector], ...] with times in `times` strictly increasing; emitted only when non-empty.
   virtual void vector_schedule(const char* key, std::vector<std::pair<double, Vec>>& x,
                                const Size& size, const char* value_name, Range times,

@@ -129,8 +129,8 @@ void visit_sharing(FieldVisitor& v, SharingSpec& s, const ControllerSpec& c, int
   const Size n2 = state_size(n);
   v.matrix("C", s.C, n2, Definite::psd, 1.0, 0.0,
            {"", "the total weight: the robot's is Q_r = C - Qh_est"});
-  v.vector_schedule("C_schedule", s.C_schedule, n2, "diag(C)", Range::positive,
-                    {"s", "C = diag(...) from each t on (piecewise constant)", "`[]` (none)"});
+  v.matrix_schedule("C_schedule", s.C_schedule, n2, Definite::psd, "C", Range::positive,
+                    {"s", "C from each t on (piecewise constant)", "`[]` (none)"});
   v.number("update_period", s.update_period, Range::positive, Inf::no,
            {"s", "how often the robot re-solves its gain; a whole multiple of sim.dt"});
   v.choice("human", s.human, {"nash", "best_response"},

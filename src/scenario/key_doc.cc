@@ -107,6 +107,13 @@ class DocVisitor final : public FieldVisitor {
         pos == 0 ? "all zeros" : code("[" + num(pos) + " (n times), 0 (n times)]"), d,
         "trajectory: `{kind: sine}` (or multisine, min_jerk, table; see below)");
   }
+  void matrix_schedule(const char* k, std::vector<std::pair<double, Mat>>&, const Size& size,
+                       Definite def, const char* value_name, Range times, const Doc& d) override {
+    const std::string n = dof_words(size);
+    row(k, "list of `[t, " + std::string(value_name) + "]` pairs", "", d,
+        "t " + range_words(times) + " strictly increasing; " + value_name + " a matrix " + n +
+            " x " + n + " (" + (def == Definite::spd ? "SPD" : "PSD") + ")");
+  }
   void vector_schedule(const char* k, std::vector<std::pair<double, Vec>>&, const Size& size,
                        const char* value_name, Range times, const Doc& d) override {
     row(k, "list of `[t, " + std::string(value_name) + "]` pairs", "", d,

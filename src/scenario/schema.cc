@@ -62,6 +62,10 @@ class SchemaVisitor final : public FieldVisitor {
                  const Doc&) override {
     leaf(k);
   }
+  void matrix_schedule(const char* k, std::vector<std::pair<double, Mat>>&, const Size&, Definite,
+                       const char*, Range, const Doc&) override {
+    leaf(k);
+  }
   void vector_schedule(const char* k, std::vector<std::pair<double, Vec>>&, const Size&,
                        const char*, Range, const Doc&) override {
     leaf(k);

@@ -78,7 +78,7 @@ TEST(ScenarioFields, EveryLeafIsWrittenAndReadBack) {
   const LoadedScenario l2 = load_scenario_text(text2, "every_leaf2.yaml");
   const std::string& y2 = l2.points.at(0).resolved_yaml();
   const scenario_detail::YNode tree2 = scenario_detail::parse_yaml(y2, "resolved2", true);
-  EXPECT_NE(y2.find("C_schedule: [[1, [2, 2]]]"), std::string::npos) << y2;
+  EXPECT_NE(y2.find("C_schedule: [[1, [[2, 0], [0, 2]]]]"), std::string::npos) << y2;
   size_t leaves = 0;
   std::function<void(const KeySpec&, const scenario_detail::YNode*, const scenario_detail::YNode*,
                      const std::string&)>

@@ -50,8 +50,9 @@ TEST(Li2019, S2NashGainsAtBothCAreThePapers) {
   expect_rounded(a.K_r, "1.0493", "0.929", "robot, C = diag(120, 60)");
   // C = diag(300, 150): the robot's own weight C - Q_h = diag(200, 100), i.e. Qrr = 2 of it.
   ASSERT_EQ(sc.controller.sharing.C_schedule.size(), 1u);
-  const Vec c2 = sc.controller.sharing.C_schedule[0].second;
-  sc.weights.Qrr = Mat(2 * (c2 - 0.5 * sc.weights.Qhh.diagonal()).asDiagonal());
+  const Mat c2 = sc.controller.sharing.C_schedule[0].second;
+  EXPECT_EQ(c2, Mat(Vec((Vec(2) << 300, 150).finished()).asDiagonal()));
+  sc.weights.Qrr = 2 * (c2 - 0.5 * sc.weights.Qhh);
   const ControllerGains b = solve_ncgt(scenario_game(sc), sc.controller.alpha);
   ASSERT_TRUE(b.ok()) << b.message;
   expect_rounded(b.K_h, "3.9332", "3.5159", "human, C = diag(300, 150)");
