@@ -12,7 +12,7 @@ function(phrisim_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(room common controllers human_models scenario sim mujoco render cli batch arbitration fuzz faults stress python docs plots)
+foreach(room common controllers human_models scenario sim mujoco render cli batch arbitration estimation fuzz faults stress python docs plots)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${room}/CMakeLists.txt")
     add_subdirectory(${room})
   endif()

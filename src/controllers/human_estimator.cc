@@ -44,10 +44,23 @@ namespace {
 // The forgetting-weighted information matrix of a regressor and its scaled conditioning.
 class Information {
  public:
-  explicit Information(Eigen::Index m) : I_(Mat::Zero(m, m)) {}
+  Information(Eigen::Index m, bool directional) : I_(Mat::Zero(m, m)), directional_(directional) {}
   void add(const Vec& phi, double lambda) {
-    I_ *= lambda;
+    forget(I_, phi, lambda, directional_);
     I_.noalias() += phi * phi.transpose();
+  }
+  // Forgetting of an information matrix before the sample phi: uniform (I *= lambda) or
+  // directional (a fraction 1 - lambda of the information along I phi, the direction the new
+  // sample informs, is removed; the other directions keep theirs).
+  static void forget(Mat& I, const Vec& phi, double lambda, bool directional) {
+    if (lambda == 1) return;
+    if (!directional) {
+      I *= lambda;
+      return;
+    }
+    const Vec Iphi = I * phi;
+    const double q = phi.dot(Iphi);
+    if (q > 0) I.noalias() -= ((1 - lambda) / q) * Iphi * Iphi.transpose();
   }
   // Smallest over largest eigenvalue of D^-1/2 I D^-1/2 (D = diag I); 0 when a regressor
   // never moved.
@@ -63,6 +76,7 @@ class Information {
 
  private:
   Mat I_;
+  bool directional_;
 };
 
 void check_setup(const EstimatorSpec& spec, const EstimatorSetup& s) {
@@ -74,6 +88,8 @@ void check_setup(const EstimatorSpec& spec, const EstimatorSetup& s) {
   if (!s.prior_K.allFinite() || !s.prior_s.allFinite()) bad("the prior has non-finite entries");
   if (!(s.dt > 0) || !std::isfinite(s.dt)) bad("dt must be positive");
   if (!(spec.forgetting > 0 && spec.forgetting <= 1)) bad("forgetting must be in (0, 1]");
+  if (!(spec.jump_threshold >= 0) || !std::isfinite(spec.jump_threshold))
+    bad("jump_threshold must be >= 0");
   if (!(spec.initial_covariance > 0) || !std::isfinite(spec.initial_covariance))
     bad("initial_covariance must be positive");
   if (!(spec.gamma >= 0) || !std::isfinite(spec.gamma)) bad("gamma must be >= 0");
@@ -102,10 +118,16 @@ bool finite_all(const Vec& z, const Vec& u_h, const Vec& u_r, Eigen::Index ns, E
 class Rls : public HumanEstimator {
  public:
   Rls(const EstimatorSpec& spec, const EstimatorSetup& s)
-      : lambda_(spec.forgetting), tol_(spec.identifiable_rcond), info_(s.A.rows() + 1) {
+      : lambda_(spec.forgetting),
+        tol_(spec.identifiable_rcond),
+        directional_(spec.directional),
+        jump_k_(spec.jump_threshold),
+        info_(s.A.rows() + 1, spec.directional) {
     const Eigen::Index ns = s.A.rows(), n = s.B.cols();
     P_ = spec.initial_covariance * Mat::Identity(ns + 1, ns + 1);
+    H_ = Mat::Identity(ns + 1, ns + 1) / spec.initial_covariance;
     trace_max_ = P_.trace();
+    p_max_ = spec.initial_covariance;
     theta_ = Mat(ns + 1, n);  // u' = phi' theta, phi = [-z; 1]
     theta_.topRows(ns) = s.prior_K.transpose();
     theta_.bottomRows(1) = (s.prior_K * s.prior_s).transpose();
@@ -117,20 +139,52 @@ class Rls : public HumanEstimator {
     if (!finite_all(z, u_h, u_r, ns, n)) return;
     phi_.head(ns) = -z;
     phi_(ns) = 1.0;
-    const Vec Pphi = P_ * phi_;
-    const double denom_base = phi_.dot(Pphi);
-    double lambda = lambda_;
-    Vec g = Pphi / (lambda + denom_base);
-    Mat Pn = (P_ - g * Pphi.transpose()) / lambda;
-    if (lambda < 1 && Pn.trace() > trace_max_) {  // wind-up guard: no forgetting this step
-      lambda = 1;
-      g = Pphi / (1 + denom_base);
-      Pn = P_ - g * Pphi.transpose();
-    }
     const Eigen::RowVectorXd err = u_h.transpose() - phi_.transpose() * theta_;
-    theta_.noalias() += g * err;
-    P_ = 0.5 * (Pn + Pn.transpose());
-    info_.add(phi_, lambda);
+    // A jump of the intercept (the human changed its target): the prediction error far above
+    // its running level. The running level (the mean square error, time constant 1 / (1 -
+    // lambda) samples) leaves the jump samples out.
+    const double e2 = err.squaredNorm() / static_cast<double>(n);
+    const double floor = 1e-12 * (1 + u_h.squaredNorm());
+    const bool jump = jump_k_ > 0 && samples_ > 0 && e2 > jump_k_ * jump_k_ * (mse_ + floor);
+    if (jump)
+      ++jumps_;
+    else
+      mse_ = samples_ == 0 ? e2 : lambda_ * mse_ + (1 - lambda_) * e2;
+    if (directional_) {
+      // Information form: H (prior included) forgets along the sample's direction only, so
+      // nothing winds up at rest; theta moves by H^-1 phi err.
+      Information::forget(H_, phi_, lambda_, true);
+      if (jump) {  // c forgets everything, K_h keeps what it knew
+        Mat P = H_.ldlt().solve(Mat::Identity(ns + 1, ns + 1));
+        P.row(ns).setZero();
+        P.col(ns).setZero();
+        P(ns, ns) = p_max_;
+        H_ = P.ldlt().solve(Mat::Identity(ns + 1, ns + 1));
+        H_ = 0.5 * (H_ + H_.transpose()).eval();
+      }
+      H_.noalias() += phi_ * phi_.transpose();
+      const Vec g = H_.ldlt().solve(phi_);
+      theta_.noalias() += g * err;
+    } else {
+      if (jump) {
+        P_.row(ns).setZero();
+        P_.col(ns).setZero();
+        P_(ns, ns) = p_max_;
+      }
+      const Vec Pphi = P_ * phi_;
+      const Vec g = Pphi / (lambda_ + phi_.dot(Pphi));
+      Mat Pn = (P_ - g * Pphi.transpose()) / lambda_;
+      // Wind-up guard: uniform forgetting makes P grow as lambda^-k in the directions the data
+      // no longer excite (at rest); its eigenvalues are then held at the initial covariance.
+      if (lambda_ < 1 && Pn.trace() > trace_max_) {
+        const Eigen::SelfAdjointEigenSolver<Mat> es(0.5 * (Pn + Pn.transpose()));
+        const Vec ev = es.eigenvalues().cwiseMin(p_max_);
+        Pn = es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
+      }
+      theta_.noalias() += g * err;
+      P_ = 0.5 * (Pn + Pn.transpose());
+    }
+    info_.add(phi_, lambda_);
     ++samples_;
     dirty_ = true;
   }
@@ -149,10 +203,16 @@ class Rls : public HumanEstimator {
     est_.rcond = info_.rcond();
     est_.identifiable = est_.rcond > tol_;
     est_.samples = samples_;
+    est_.jumps = jumps_;
     dirty_ = false;
   }
-  double lambda_, tol_, trace_max_ = 0;
-  Mat P_, theta_;
+  double lambda_, tol_;
+  bool directional_;
+  double jump_k_;
+  double mse_ = 0;
+  long jumps_ = 0;
+  double trace_max_ = 0, p_max_ = 0;
+  Mat P_, H_, theta_;
   Vec phi_;
   Information info_;
   long samples_ = 0;
@@ -167,7 +227,7 @@ class Observer : public HumanEstimator {
         tol_(spec.identifiable_rcond),
         bias_gain_(spec.bias_gain),
         dt_(s.dt),
-        info_(s.A.rows() + 1) {
+        info_(s.A.rows() + 1, spec.directional) {
     const Eigen::Index ns = s.A.rows(), n = s.B.cols();
     B_ = s.B;
     Rh_inv_ = s.R_h.size() == 0 ? Mat(Mat::Identity(n, n)) : Mat(s.R_h.inverse());

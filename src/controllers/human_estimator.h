@@ -6,9 +6,16 @@
 //
 // Kinds:
 //  rls      recursive least squares on u_h = -K_h z + c, regressor phi = [-z; 1], exponential
-//           forgetting lambda; covariance wind-up guard: when forgetting would take trace(P)
-//           above its initial value (data that stop exciting, e.g. at rest) the step is taken
-//           with lambda = 1. Exact for noise-free data once the regressors span R^(2n+1).
+//           forgetting lambda, with a guard against covariance wind-up when the data stop
+//           exciting (at rest): `directional` (default) forgets only along the direction each
+//           sample informs (Kulhavy & Karny 1984), so the information in unexcited directions
+//           is kept; otherwise uniform forgetting with P's eigenvalues held at or below the
+//           initial covariance once trace(P) exceeds its initial value. With lambda = 1 both
+//           are ordinary RLS: the ridge least-squares solution with the prior weighted 1/P0.
+//           A human who changes its target moves c, not K_h: a prediction error above
+//           `jump_threshold` times its running RMS is taken for such a jump, and c's covariance
+//           is reset (c forgets, K_h keeps what it knew), so the estimate follows the new
+//           target within a few samples without spoiling K_h. 0 = plain RLS.
 //  observer Li et al. 2019: a state observer xh' = A xh + B (u_r + uh_est) - Gamma (xh - z),
 //           uh_est = -L_h e + c_b, e = z - z_ref, and the gradient update Ph' = G (xh - z) e',
 //           L_h = R_h^-1 B' Ph (R_h = I: Li's L_h = B' Ph), c_b' = -g_c B' (xh - z). Discretised
@@ -17,9 +24,10 @@
 //           rows (those B reaches) authoritative, as Li's reference code does.
 //  force    the authors' baseline: the target moves along the integrated measured force,
 //           s_x' = k_f f_meas; K_h stays the prior.
-// Identifiability (every kind): the forgetting-weighted information matrix of the regressors
-// (rls: [-z; 1]; observer: [e; 1]; force: none), scaled to unit diagonal; identifiable while
-// its smallest eigenvalue over its largest exceeds `identifiable_rcond`.
+// Identifiability (rls, observer): the data's information matrix (no prior; forgotten like the
+// estimate) of the regressors (rls: [-z; 1]; observer: [e; 1]) scaled to unit diagonal;
+// identifiable while its smallest eigenvalue over its largest exceeds `identifiable_rcond`.
+// force: identifiable once a non-zero force was measured (it estimates the target only).
 #pragma once
 #include <memory>
 #include <string>
@@ -35,6 +43,8 @@ struct EstimatorSpec {
   EstimatorKind kind = EstimatorKind::rls;
   double forgetting = 0.998;        // lambda in (0, 1] per sample (rls, and the information matrix)
   double initial_covariance = 1e4;  // rls: P0 = this * I
+  bool directional = true;          // directional forgetting (rls and the information matrix)
+  double jump_threshold = 10;       // rls: intercept-jump detection (0: off)
   // observer: the adaptation gain G = gamma * I (2n x 2n), or gamma_matrix when given.
   double gamma = 1.0;
   Mat gamma_matrix;
@@ -54,6 +64,7 @@ struct HumanEstimate {
   bool identifiable = false;  // the information matrix is well conditioned now
   double rcond = 0;           // its scaled smallest / largest eigenvalue
   long samples = 0;
+  long jumps = 0;  // rls: intercept jumps detected
 };
 
 class HumanEstimator {

@@ -1,0 +1,2 @@
+phrisim_test(test_estimation test_estimator.cc)
+target_link_libraries(test_estimation PRIVATE phrisim_controllers)
