@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "controllers/game.h"
+#include "controllers/human_estimator.h"
 
 namespace phrisim {
 
@@ -28,6 +29,18 @@ struct SwitchingSpec {
   double blend = 0.1;        // s
 };
 
+// What the robot knows about the human (controller.human_model; interface.md): the true law
+// (known, the paper's complete information) or an online estimate from the state and f_meas.
+struct HumanModelSpec {
+  bool enabled = false;            // the section is written
+  bool estimated = false;          // source: estimated
+  Vec prior_ref_h;                 // 2n; the loader fills in task.ref_r when not written
+  std::vector<double> prior_gain;  // n x 2n row-major; the loader fills in the human's LQR gain
+                                   // with Qhh := Qrr, Rh := Rr when not written
+  EstimatorSpec estimator;
+  double update_period = 0.01;  // s, a whole multiple of sim.dt
+};
+
 struct ControllerSpec {
   // With switching: the controller active at t = 0 (human leads iff alpha >= threshold).
   ControllerType type = ControllerType::cgt;
@@ -36,6 +49,7 @@ struct ControllerSpec {
   std::vector<std::pair<double, double>> alpha_schedule;  // [[t, alpha], ...]; empty = constant
   ArbitrationSpec arbitration;
   SwitchingSpec switch_spec;
+  HumanModelSpec human_model;
 };
 
 }  // namespace phrisim

@@ -13,6 +13,14 @@ struct SwitchEvent {
   ControllerType from, to;
 };
 
+// What a robot that estimates the human believes now (controller.human_model: estimated): the
+// human's target and gain it estimates and its own gain in force.
+struct RobotBelief {
+  Vec ref_h;  // 2n
+  Mat K_h;    // n x 2n
+  Mat K_r;    // n x 2n
+};
+
 class RobotPolicy {
  public:
   virtual ~RobotPolicy() = default;
@@ -36,6 +44,11 @@ class RobotPolicy {
   // True when the gains never change (the set-points may follow set_references): the closed
   // loop is then piecewise affine LTI and may be solved in closed form.
   virtual bool fixed() const = 0;
+  // The human force the robot's sensor measured over the previous step (Engine::f_meas()),
+  // called each step just before update(). Policies that do not estimate ignore it.
+  virtual void sense(const Vec& /*f_meas*/) {}
+  // The robot's current belief about the human, when it estimates one (else nullptr).
+  virtual const RobotBelief* belief() const { return nullptr; }
 };
 
 // Constant gains: u_r = -K_r (z - s_r).

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "common/error.h"
+#include "controllers/estimated_policy.h"
 #include "io/ioc_csv.h"
 #include "scenario/ioc_fit_file.h"
 
@@ -11,6 +12,18 @@ namespace phrisim {
 
 std::unique_ptr<RobotPolicy> make_robot_policy(const Scenario& sc, const Game& g,
                                                const GainTableOptions& opt) {
+  const HumanModelSpec& hm = sc.controller.human_model;
+  if (hm.enabled && hm.estimated) {
+    // CGT's inverse step on the estimated gain: IOC's weight fit (human_models/ioc.h).
+    HumanWeightsFit fit = [](const Game& game, double alpha, const Mat& K_h, const Mat& K_r,
+                             Mat& Qhh, Mat& Rh) {
+      const WeightFit w = fit_weights(game, ControllerType::cgt, alpha, K_h, K_r);
+      Qhh = w.Qhh;
+      Rh = w.Rh;
+    };
+    return std::make_unique<EstimatedPolicy>(g, sc.controller.type, sc.controller.alpha, hm,
+                                             sc.sim.dt, std::move(fit));
+  }
   std::vector<Vec> later_ref_h;
   for (const auto& entry : sc.task.ref_h_schedule) later_ref_h.push_back(entry.second);
   return make_robot_policy(sc.controller, g, sc.sim.dt, later_ref_h, opt);

@@ -12,6 +12,7 @@
 #include "common/numfmt.h"
 #include "human_models/human.h"
 #include "render/video_recorder.h"
+#include "runner/estimation_summary.h"
 #include "runner/from_scenario.h"
 #include "runner/output_dir.h"
 #include "sim/linear_engine.h"
@@ -228,6 +229,11 @@ PointOutcome simulate_point(const ScenarioPoint& point, const RunOptions& opt,
     cols.alpha_active = uses_arbitration(sc);
     cols.ref_h = !sc.task.ref_h_schedule.empty();
     cols.engine_extras = sim.engine->extra_columns();
+    // controller.human_model: estimated: the estimate's columns and summary block.
+    const auto* estimating = dynamic_cast<const EstimatedPolicy*>(sim.policy.get());
+    cols.estimation = estimating != nullptr;
+    std::unique_ptr<EstimationTracker> tracker;
+    if (estimating) tracker = std::make_unique<EstimationTracker>(sc.task.ref_r);
     const std::unique_ptr<TrajectorySink> traj = open_trajectory(cols);
     std::unique_ptr<VideoRecorder> video;
     LoopOutputs out;
@@ -237,6 +243,7 @@ PointOutcome simulate_point(const ScenarioPoint& point, const RunOptions& opt,
     out.stop = &stop;
     out.on_output = [&](const Sample& s) {
       traj->write(s);
+      if (tracker) tracker->add(s);
       if (traj->failed())
         stop = -1;
       else if (opt.stop && opt.stop->load(std::memory_order_relaxed) != 0)
@@ -275,6 +282,7 @@ PointOutcome simulate_point(const ScenarioPoint& point, const RunOptions& opt,
       summary["switches"] = sw;
       summary["alpha_final"] = sim.policy->alpha();
     }
+    if (tracker) summary["estimation"] = tracker->json(*estimating, sim.human->law_gain());
     const auto warnings = sim.engine->warnings();
     if (!warnings.empty()) summary["warnings"] = warnings;
     outcome.ok = r.ok;

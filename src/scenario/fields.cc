@@ -15,6 +15,7 @@
 #include <string>
 
 #include "common/numfmt.h"
+#include "controllers/care.h"
 #include "scenario/convert.h"
 #include "scenario/yaml_tree.h"
 
@@ -144,6 +145,102 @@ void visit_controller(FieldVisitor& v, ControllerSpec& c) {
       a0 = std::clamp(a0, c.arbitration.alpha_min, c.arbitration.alpha_max);
     c.type = a0 >= S.threshold ? S.human_leads : S.robot_leads;
   });
+}
+
+// controller.human_model (interface.md "What the robot knows about the human").
+void visit_estimator(FieldVisitor& v, EstimatorSpec& e, int n) {
+  std::string kind = to_string(e.kind);
+  v.choice("kind", kind, {"rls", "observer", "force"},
+           {"",
+            "rls: least squares on u_h = -K_h z + c; observer: Li et al. 2019; force: the "
+            "target moved along the integrated measured force"});
+  e.kind = kind == "observer" ? EstimatorKind::observer
+           : kind == "force"  ? EstimatorKind::force
+                              : EstimatorKind::rls;
+  v.number("forgetting", e.forgetting, Range::positive, Inf::no,
+           {"", "per sample, in (0, 1]; rls, and the information matrix of `identifiable`"});
+  v.check([&](const CheckContext& k) {
+    if (e.forgetting > 1)
+      k.fail(k.node("forgetting"),
+             "controller.human_model.estimator.forgetting must be in (0, "
+             "1] (got " +
+                 fmt_double(e.forgetting) + ")");
+  });
+  v.boolean("directional", e.directional,
+            {"", "rls: forget only along the direction each sample informs (no wind-up at rest)"});
+  v.number("initial_covariance", e.initial_covariance, Range::positive, Inf::no,
+           {"", "rls: P0 = this * I"});
+  v.number("jump_threshold", e.jump_threshold, Range::nonneg, Inf::no,
+           {"",
+            "rls: a prediction error above this many running RMS resets c (a new target); 0 = "
+            "off"});
+  const Size n2 = state_size(n);
+  v.matrix("gamma", e.gamma_matrix, n2, Definite::psd, 1.0, 1.0,
+           {"", "observer: the adaptation gain of Ph_est (a number times I, a diagonal or rows)"});
+  v.matrix("observer_gain", e.observer_gain, n2, Definite::psd, 20.0, 20.0,
+           {"1/s", "observer: Gamma of the state observer"});
+  v.number("bias_gain", e.bias_gain, Range::nonneg, Inf::no,
+           {"", "observer: adaptation gain of the intercept c (0: Li's law without one)"});
+  v.number("force_gain", e.force_gain, Range::any, Inf::no,
+           {"m/(N s)", "force: the target's speed per newton measured"});
+  v.number("identifiable_rcond", e.identifiable_rcond, Range::open01, Inf::no,
+           {"", "identifiable while the scaled information matrix's conditioning exceeds it"});
+}
+
+void visit_human_model(FieldVisitor& v, HumanModelSpec& h, const Scenario& sc) {
+  const int n = sc.dof();
+  std::string source = h.estimated ? "estimated" : "known";
+  v.choice("source", source, {"known", "estimated"},
+           {"", "known: the true ref_h, Qhh, Rh (complete information); estimated: online"});
+  h.estimated = source == "estimated";
+  v.section("prior", {"", "the robot's first guess"}, [&] {
+    v.state_vector("ref_h", h.prior_ref_h, state_size(n), 0.0, {"m, m/s", "", "`task.ref_r`"});
+    v.check([&](const CheckContext& k) {
+      if (!k.node("ref_h")) h.prior_ref_h = sc.task.ref_r;
+    });
+    v.number_list("gain", h.prior_gain, "numbers (K_h row by row, n x 2n)",
+                  {"", "K_h row by row", "the human's LQR gain with Qhh := Qrr, Rh := Rr"});
+    v.check([&](const CheckContext& k) {
+      const YNode* g = k.node("gain");
+      if (g) {
+        if (h.prior_gain.size() != static_cast<size_t>(2 * n * n))
+          k.fail(g, "controller.human_model.prior.gain must hold n x 2n = " +
+                        std::to_string(2 * n * n) + " numbers, row by row (got " +
+                        std::to_string(h.prior_gain.size()) + ")");
+        return;
+      }
+      if (!h.enabled) return;
+      const PlantStateSpace ss = plant_state_space(sc.plant);
+      const CareResult c = solve_care(ss.A, ss.B, sc.weights.Qrr, sc.weights.Rr);
+      if (!c.ok())
+        k.fail(nullptr,
+               "controller.human_model.prior: the default gain (the LQR gain of Qrr, "
+               "Rr) cannot be solved: " +
+                   c.message);
+      h.prior_gain.clear();
+      for (Eigen::Index i = 0; i < c.K.rows(); ++i)
+        for (Eigen::Index j = 0; j < c.K.cols(); ++j) h.prior_gain.push_back(c.K(i, j));
+    });
+  });
+  v.section("estimator", {}, [&] { visit_estimator(v, h.estimator, n); });
+  v.number("update_period", h.update_period, Range::positive, Inf::no,
+           {"s", "a whole multiple of sim.dt: how often the robot re-solves its game"});
+}
+
+// controller.human_model against the rest: a fixed game, update_period on the step grid.
+void check_human_model(const CheckContext& k, const Scenario& s) {
+  const HumanModelSpec& h = s.controller.human_model;
+  if (!h.enabled || !h.estimated) return;
+  const ControllerSpec& c = s.controller;
+  if (c.switching || c.arbitration.enabled || !c.alpha_schedule.empty())
+    k.fail(k.node_at({"controller", "human_model", "source"}),
+           "controller.human_model.source: estimated needs a fixed game (controller.type cgt, "
+           "lqr or ncgt and a constant alpha)");
+  if (!whole_multiple(h.update_period, s.sim.dt))
+    k.fail(k.first_of({k.node_at({"controller", "human_model", "update_period"}),
+                       k.node_at({"controller", "human_model"})}),
+           "controller.human_model.update_period must be a whole multiple of sim.dt (got " +
+               fmt_double(h.update_period) + " s, dt = " + fmt_double(s.sim.dt) + " s)");
 }
 
 void visit_noise(FieldVisitor& v, NoiseSpec& s) {
@@ -401,12 +498,18 @@ void visit_scenario(FieldVisitor& v, Scenario& s) {
   v.section("plant", {}, [&] { visit_plant(v, s.plant); });
   v.section("task", {}, [&] { visit_task(v, s.task, s.dof()); });
   v.section("weights", {}, [&] { visit_weights(v, s.weights, s.dof()); });
-  v.section("controller", {}, [&] { visit_controller(v, s.controller); });
+  v.section("controller", {}, [&] {
+    visit_controller(v, s.controller);
+    v.optional_section("human_model", s.controller.human_model.enabled,
+                       {"", "what the robot knows about the human", "absent (known)"},
+                       [&] { visit_human_model(v, s.controller.human_model, s); });
+  });
   v.section("human", {}, [&] { visit_human(v, s.human); });
   v.section("sim", {}, [&] { visit_sim(v, s.sim, s.dof()); });
   v.section("metrics", {}, [&] { visit_metrics(v, s.metrics, s.sim.duration); });
   v.check([&](const CheckContext& k) { check_ref_h_schedule(k, s); });
   v.check([&](const CheckContext& k) { check_delay(k, s); });
+  v.check([&](const CheckContext& k) { check_human_model(k, s); });
   v.section("video", {}, [&] { visit_video(v, s.video); });
   v.loader_key(kSweepKey, "map", {"", "dotted key -> list of values (see below)", "none"});
 }

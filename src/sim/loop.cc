@@ -106,6 +106,7 @@ void Stepper::prepare() {
   Sample& s = s_;
   s.t = static_cast<double>(k_) * sc_.sim.dt;
   s.z = engine_.z();
+  robot_.sense(engine_.f_meas());
   robot_.update(k_, s.t, s.z, u_h_prev_);
   if (next_change_ < changes_.size() && changes_[next_change_].step == k_) {
     s.ref_h = changes_[next_change_++].ref_h;
@@ -120,6 +121,11 @@ void Stepper::prepare() {
   s.u_h = human_.effort(s.z);
   s.u_h_nominal = human_.nominal(s.z);
   s.u_r = robot_.effort(s.z);
+  if (const RobotBelief* b = robot_.belief()) {  // controller.human_model: estimated
+    s.refh_est = b->ref_h;
+    s.kh_est = b->K_h;
+    s.kr = b->K_r;
+  }
   u_h_prev_ = s.u_h;
   s.f_meas = engine_.f_meas();
 }

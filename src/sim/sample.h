@@ -20,6 +20,10 @@ struct Sample {
                                // filled for video frames only
   std::vector<double> q;       // joint positions (MuJoCo engine; empty otherwise)
   std::vector<double> extras;  // Engine::extra_values() at t
+  // controller.human_model: estimated: the robot's estimated human target (2n) and gain
+  // (n x 2n), and its own gain in force (n x 2n); empty otherwise.
+  Vec refh_est;
+  Mat kh_est, kr;
 };
 
 }  // namespace phrisim

@@ -1,6 +1,7 @@
 #include "sim/trajectory_writer.h"
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 
 #include "common/error.h"
@@ -29,6 +30,13 @@ TrajectoryLayout::TrajectoryLayout(const TrajectoryColumns& cols) : cols_(cols) 
     header_.push_back("active");
   }
   if (cols.ref_h) add_group(header_, "refh_", 2 * n);
+  if (cols.estimation) {
+    add_group(header_, "refh_est_", 2 * n);
+    for (const char* m : {"kh_est_", "kr_"})
+      for (int i = 1; i <= n; ++i)
+        for (int j = 1; j <= 2 * n; ++j)
+          header_.push_back(m + std::to_string(i) + "_" + std::to_string(j));
+  }
   for (size_t i = 0; i < cols.engine_extras.size(); ++i) {
     bool dup = false;
     for (const auto& h : header_) dup = dup || h == cols.engine_extras[i];
@@ -54,6 +62,19 @@ void TrajectoryLayout::append_row(const Sample& s, std::vector<double>& row) con
     row.push_back(static_cast<double>(s.active));
   }
   if (cols_.ref_h) vec(s.ref_h, 2 * n);
+  if (cols_.estimation) {
+    auto mat = [&](const Mat& m) {  // row by row; NaN when the sample has none
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < 2 * n; ++j)
+          row.push_back(m.rows() == n && m.cols() == 2 * n ? m(i, j) : std::nan(""));
+    };
+    if (s.refh_est.size() == 2 * n)
+      vec(s.refh_est, 2 * n);
+    else
+      row.insert(row.end(), 2 * n, std::nan(""));
+    mat(s.kh_est);
+    mat(s.kr);
+  }
   for (int i : extra_index_)
     row.push_back(static_cast<size_t>(i) < s.extras.size() ? s.extras[i] : 0.0);
 }

@@ -24,6 +24,9 @@ struct TrajectoryColumns {
   bool alpha_active = false;               // `alpha`, `active` columns (arbitration/switching)
   std::vector<std::string> engine_extras;  // Engine::extra_columns()
   bool ref_h = false;                      // `refh_1..refh_2n` (task.ref_h_schedule given)
+  // `refh_est_1..refh_est_2n`, `kh_est_<i>_<j>`, `kr_<i>_<j>` (controller.human_model:
+  // estimated; i, j 1-based row and column)
+  bool estimation = false;
 };
 
 // The columns of trajectory.csv and a sample's values in that order (the file and the
