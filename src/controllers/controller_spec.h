@@ -8,6 +8,7 @@
 
 #include "common/types.h"
 #include "controllers/game.h"
+#include "controllers/human_estimator.h"
 
 namespace phrisim {
 
@@ -44,6 +45,18 @@ struct SharingSpec {
   Mat observer_gain;                // 2n x 2n: the observer's Gamma
 };
 
+// What the robot knows about the human (controller.human_model; interface.md): the true law
+// (known, the paper's complete information) or an online estimate from the state and f_meas.
+struct HumanModelSpec {
+  bool enabled = false;            // the section is written
+  bool estimated = false;          // source: estimated
+  Vec prior_ref_h;                 // 2n; the loader fills in task.ref_r when not written
+  std::vector<double> prior_gain;  // n x 2n row-major; the loader fills in the human's LQR gain
+                                   // with Qhh := Qrr, Rh := Rr when not written
+  EstimatorSpec estimator;
+  double update_period = 0.01;  // s, a whole multiple of sim.dt
+};
+
 struct ControllerSpec {
   // With switching: the controller active at t = 0 (human leads iff alpha >= threshold).
   ControllerType type = ControllerType::cgt;
@@ -53,6 +66,7 @@ struct ControllerSpec {
   ArbitrationSpec arbitration;
   SwitchingSpec switch_spec;
   SharingSpec sharing;
+  HumanModelSpec human_model;
 };
 
 }  // namespace phrisim

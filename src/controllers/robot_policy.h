@@ -13,6 +13,14 @@ struct SwitchEvent {
   ControllerType from, to;
 };
 
+// What a robot that estimates the human believes now (controller.human_model: estimated): the
+// human's target and gain it estimates and its own gain in force.
+struct RobotBelief {
+  Vec ref_h;  // 2n
+  Mat K_h;    // n x 2n
+  Mat K_r;    // n x 2n
+};
+
 class RobotPolicy {
  public:
   virtual ~RobotPolicy() = default;
@@ -40,6 +48,11 @@ class RobotPolicy {
   // that order (e.g. the sharing rule's current gain kr_<i>_<j>); none by default.
   virtual std::vector<std::string> extra_columns() const { return {}; }
   virtual void extra_values(std::vector<double>& /*out*/) const {}
+  // The human force the robot's sensor measured over the previous step (Engine::f_meas()),
+  // called each step just before update(). Policies that do not estimate ignore it.
+  virtual void sense(const Vec& /*f_meas*/) {}
+  // The robot's current belief about the human, when it estimates one (else nullptr).
+  virtual const RobotBelief* belief() const { return nullptr; }
 };
 
 // Constant gains: u_r = -K_r (z - s_r).

@@ -163,6 +163,7 @@ void Stepper::prepare() {
   Sample& s = s_;
   s.t = static_cast<double>(k_) * sc_.sim.dt;
   s.z = engine_.z();
+  robot_.sense(engine_.f_meas());
   robot_.update(k_, s.t, s.z, u_h_prev_);
   if (moving_) {
     if (robot_.gains_changed()) human_.set_robot_gains(robot_.gains());
@@ -181,6 +182,11 @@ void Stepper::prepare() {
   s.u_h_nominal = human_.nominal(s.z);
   s.u_r = robot_.effort(s.z);
   if (moving_) s.u_r += u_r_ff_;
+  if (const RobotBelief* b = robot_.belief()) {  // controller.human_model: estimated
+    s.refh_est = b->ref_h;
+    s.kh_est = b->K_h;
+    s.kr = b->K_r;
+  }
   u_h_prev_ = s.u_h;
   s.f_meas = engine_.f_meas();
 }
