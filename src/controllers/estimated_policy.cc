@@ -47,6 +47,7 @@ EstimatedPolicy::EstimatedPolicy(const Game& truth, ControllerType type, double 
   belief_game_ = truth;
   belief_game_.w.Qhh = truth.w.Qrr;
   belief_game_.w.Rh = truth.w.Rr;
+  prior_Rh_ = truth.w.Rr;
   belief_game_.ref_h = spec.prior_ref_h;
   Mat K0;
   if (spec.prior_gain.empty()) {
@@ -137,7 +138,7 @@ bool EstimatedPolicy::resolve(const Mat& K_h, const Vec& s_h) {
   } else {
     // From K_h alone CGT cannot tell R_h from Qhh: R_h is the belief's (the prior's R_r); the
     // robot's gain of the same joint solution follows, and the inverse step gives Qhh.
-    const Mat K_r = (alpha_ / (1 - alpha_)) * g.w.Rr.llt().solve(g.w.Rh * K_h);
+    const Mat K_r = (alpha_ / (1 - alpha_)) * g.w.Rr.llt().solve(prior_Rh_ * K_h);
     Mat Qhh, Rh;
     try {
       fit_(g, alpha_, K_h, K_r, Qhh, Rh);
@@ -146,7 +147,7 @@ bool EstimatedPolicy::resolve(const Mat& K_h, const Vec& s_h) {
     }
     Game b = g;
     b.w.Qhh = Qhh;
-    b.w.Rh = Rh;
+    b.w.Rh = prior_Rh_;  // the assumption, not the fit's (an early estimate's would drift)
     const CombinedWeights bw = combine_weights(b.w, alpha_);
     b.ref_h = pinv_sym(bw.Q_h) * (bw.Q_gt * s_h - bw.Q_r * g.ref_r);
     ControllerGains solved = solve_cgt(b, alpha_);

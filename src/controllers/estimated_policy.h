@@ -68,6 +68,7 @@ class EstimatedPolicy : public RobotPolicy {
   ControllerType type_;
   double alpha_, dt_;
   long period_steps_;
+  Mat prior_Rh_;      // CGT: the R_h the robot assumes (R_r)
   Game belief_game_;  // the robot's belief: its own weights, the estimated human's
   ControllerGains truth_, robot_;
   RobotBelief belief_;

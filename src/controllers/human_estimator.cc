@@ -141,15 +141,14 @@ class Rls : public HumanEstimator {
     phi_(ns) = 1.0;
     const Eigen::RowVectorXd err = u_h.transpose() - phi_.transpose() * theta_;
     // A jump of the intercept (the human changed its target): the prediction error far above
-    // its running level. The running level (the mean square error, time constant 1 / (1 -
-    // lambda) samples) leaves the jump samples out.
+    // its running level (the mean square error over the last ~20 samples, jumps left out).
     const double e2 = err.squaredNorm() / static_cast<double>(n);
     const double floor = 1e-12 * (1 + u_h.squaredNorm());
     const bool jump = jump_k_ > 0 && samples_ > 0 && e2 > jump_k_ * jump_k_ * (mse_ + floor);
     if (jump)
       ++jumps_;
     else
-      mse_ = samples_ == 0 ? e2 : lambda_ * mse_ + (1 - lambda_) * e2;
+      mse_ = samples_ == 0 ? e2 : 0.95 * mse_ + 0.05 * e2;
     if (directional_) {
       // Information form: H (prior included) forgets along the sample's direction only, so
       // nothing winds up at rest; theta moves by H^-1 phi err.

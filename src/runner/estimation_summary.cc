@@ -33,6 +33,7 @@ nlohmann::ordered_json EstimationTracker::json(const EstimatedPolicy& p, const M
   e["updates"] = p.stats().updates;
   e["failed_updates"] = p.stats().failed_updates;
   e["identifiable"] = p.stats().identified;
+  if (p.estimate_kind() == EstimatorKind::rls) e["jumps"] = p.estimate().jumps;
   e["estimator"] = to_string(p.estimate_kind());
   return e;
 }

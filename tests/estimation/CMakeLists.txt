@@ -1,2 +1,2 @@
-phrisim_test(test_estimation test_estimator.cc)
-target_link_libraries(test_estimation PRIVATE phrisim_controllers)
+phrisim_test(test_estimation test_estimator.cc test_estimated_runs.cc)
+target_link_libraries(test_estimation PRIVATE phrisim_runner)

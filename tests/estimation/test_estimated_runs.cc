@@ -1,0 +1,193 @@
+// Runs with controller.human_model: estimated, against the complete-information runs and the
+// synthetic human's truth (issue 15's "Must show").
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "controllers/controllers.h"
+#include "human_models/ioc.h"
+#include "runner/runner.h"
+#include "scenario/loader.h"
+#include "sim/trajectory_table.h"
+
+namespace phrisim {
+namespace {
+
+Game paper_game(double alpha_unused = 0) {
+  (void)alpha_unused;
+  Plant p{Mat::Constant(1, 1, 10.0), Mat::Constant(1, 1, 25.0), Mat::Zero(1, 1)};
+  Weights w;
+  w.Qhh = Vec(Vec::Zero(2)).asDiagonal();
+  w.Qhh(0, 0) = 1;
+  w.Qhh(1, 1) = 1e-4;
+  w.Qrr = w.Qhh;
+  w.Qhr = Mat::Zero(2, 2);
+  w.Qrh = Mat::Zero(2, 2);
+  w.Rh = Mat::Constant(1, 1, 5e-4);
+  w.Rr = Mat::Constant(1, 1, 5e-4);
+  Vec rh(2), rr(2);
+  rh << 1, 0;
+  rr << 0.5, 0;
+  return make_game(p, w, rh, rr);
+}
+
+TEST(EstimatedCgt, InverseStepRecoversTheWeightsFromTheHumanGainAlone) {
+  // The policy's CGT step: R_h assumed (= R_r here, as in the paper), K_r of the same joint
+  // solution from K_h, then IOC's weight fit; the truth is the scenario's Qhh.
+  const Game g = paper_game();
+  for (double a : {0.2, 0.5, 0.9}) {
+    const ControllerGains c = solve_cgt(g, a);
+    ASSERT_TRUE(c.ok());
+    const Mat K_r = (a / (1 - a)) * g.w.Rr.llt().solve(g.w.Rh * c.K_h);
+    EXPECT_LT((K_r - c.K_r).norm() / c.K_r.norm(), 1e-9) << a;
+    const WeightFit w = fit_weights(g, ControllerType::cgt, a, c.K_h, K_r);
+    EXPECT_LT((w.Qhh - g.w.Qhh).norm() / g.w.Qhh.norm(), 1e-6) << a << "\n" << w.Qhh;
+    EXPECT_NEAR(w.Rh(0, 0), g.w.Rh(0, 0), 1e-9) << a;
+  }
+}
+
+// One point run in memory: summary and trajectory columns by name.
+struct RunOut {
+  nlohmann::ordered_json summary;
+  std::map<std::string, std::vector<double>> col;
+  double at(const std::string& c, double t) const {  // the sample at time t (output grid)
+    const std::vector<double>& ts = col.at("t");
+    size_t i = 0;
+    while (i + 1 < ts.size() && ts[i] < t - 1e-9) ++i;
+    return col.at(c)[i];
+  }
+};
+
+RunOut run_text(const std::string& yaml, const std::vector<std::string>& set = {}) {
+  const LoadedScenario ls = load_scenario_text(
+      yaml, std::string(PHRISIM_SOURCE_DIR) + "/scenarios/estimation/t.yaml", set);
+  // simulate_point owns the sink: it forwards to a table that outlives the run.
+  struct Forward : TrajectorySink {
+    TrajectoryTable* to;
+    explicit Forward(TrajectoryTable* t) : to(t) {}
+    void write(const Sample& s) override { to->write(s); }
+  };
+  std::unique_ptr<TrajectoryTable> table;
+  RunOptions opt;
+  PointOutcome o = simulate_point(ls.points.at(0), opt,
+                                  [&](const TrajectoryColumns& cols) {
+                                    table = std::make_unique<TrajectoryTable>(cols);
+                                    return std::make_unique<Forward>(table.get());
+                                  },
+                                  {});
+  EXPECT_TRUE(o.ok) << o.reason;
+  RunOut r;
+  r.summary = o.summary;
+  if (table)
+    for (size_t j = 0; j < table->header().size(); ++j)
+      r.col[table->header()[j]] = table->column(j);
+  return r;
+}
+
+// The paper's Sim 1 base; `estimated` adds the robot that estimates (rls, prior ref_h = ref_r).
+std::string sim1(bool estimated, const std::string& extra = "") {
+  std::string y = "extends: ../paper/base.yaml\nname: t\n";
+  if (estimated) y += "controller:\n  human_model: {source: estimated, estimator: {kind: rls}}\n";
+  return y + extra;
+}
+
+double rel(double a, double b) { return std::abs(a - b) / std::abs(b); }
+
+TEST(EstimatedRun, CgtWrongPriorReachesTheCompleteInformationRun) {
+  const RunOut known = run_text(sim1(false));
+  const RunOut est = run_text(sim1(true));
+  // By t = 3 s: the set-point within 1 mm, K_h within 1 % (the truth: the complete-information
+  // CGT gain the synthetic human plays).
+  EXPECT_NEAR(est.at("refh_est_1", 3.0), 1.0, 1e-3);
+  const double kx = known.summary["controller"]["K_h"][0][0],
+               kv = known.summary["controller"]["K_h"][0][1];
+  const double ex = est.at("kh_est_1_1", 3.0) - kx, ev = est.at("kh_est_1_2", 3.0) - kv;
+  EXPECT_LT(std::hypot(ex, ev) / std::hypot(kx, kv), 0.01);
+  // The final state within 1 mm, J_h and J_r on [0, 10] within 5 %.
+  for (int i = 0; i < 2; ++i)
+    EXPECT_NEAR(est.summary["final_state"][i].get<double>(),
+                known.summary["final_state"][i].get<double>(), 1e-3);
+  const auto& ck = known.summary["costs"]["10"];
+  const auto& ce = est.summary["costs"]["10"];
+  EXPECT_LT(rel(ce["J_h"], ck["J_h"]), 0.05);
+  EXPECT_LT(rel(ce["J_r"], ck["J_r"]), 0.05);
+  // The summary block against the truth.
+  const auto& e = est.summary["estimation"];
+  EXPECT_LT(std::abs(e["ref_h_error"][0].get<double>()), 1e-3);
+  EXPECT_LT(e["gain_rel_error"].get<double>(), 0.01);
+  EXPECT_TRUE(e["identifiable"].get<bool>());
+  EXPECT_EQ(e["updates"].get<long>(), 1000);  // every 10 ms over 10 s
+  EXPECT_LE(e["t_converged"].get<double>(), 3.0);
+  // The robot starts from its prior: the shared reference of ref_h = 0.5, K_r of the prior.
+  EXPECT_EQ(est.col.at("refh_est_1")[0], 0.5);
+}
+
+TEST(EstimatedRun, NcgtFinalGainIsTheNashGain) {
+  const RunOut known = run_text(sim1(false), {"controller.type=ncgt"});
+  const RunOut est = run_text(sim1(true), {"controller.type=ncgt"});
+  const double kx = known.summary["controller"]["K_r"][0][0],
+               kv = known.summary["controller"]["K_r"][0][1];
+  const double ex = est.col.at("kr_1_1").back() - kx, ev = est.col.at("kr_1_2").back() - kv;
+  EXPECT_LT(std::hypot(ex, ev) / std::hypot(kx, kv), 1e-3);
+  EXPECT_NEAR(est.col.at("refh_est_1").back(), 1.0, 1e-3);
+}
+
+TEST(EstimatedRun, NoisyEffortSetPointWithinFivePercent) {
+  // White effort noise of 5 % of the human's initial effort (33.5 N).
+  const RunOut est = run_text(sim1(true), {"human.noise.std=1.68", "human.noise.seed=7"});
+  const double err = std::abs(est.summary["estimation"]["ref_h_error"][0].get<double>());
+  EXPECT_LT(err, 0.05 * 1.0);
+  EXPECT_LT(std::abs(est.at("refh_est_1", 3.0) - 1.0), 0.05);
+}
+
+TEST(EstimatedRun, AtRestNothingIsIdentifiedAndThePriorIsKept) {
+  // Both targets at the start: nothing moves, the data never excite the law.
+  for (const char* kind : {"rls", "observer"}) {
+    const RunOut est =
+        run_text(sim1(true), {"task.ref_h=[0, 0]", "task.ref_r=[0, 0]",
+                              std::string("controller.human_model.estimator.kind=") + kind});
+    const auto& e = est.summary["estimation"];
+    EXPECT_FALSE(e["identifiable"].get<bool>()) << kind;
+    EXPECT_EQ(e["updates"].get<long>(), 0) << kind;
+    for (const char* c : {"refh_est_1", "kh_est_1_1", "kh_est_1_2", "kr_1_1", "kr_1_2"}) {
+      const std::vector<double>& v = est.col.at(c);
+      for (double x : v) ASSERT_EQ(x, v.front()) << kind << " " << c;  // bounded: unchanged
+    }
+  }
+}
+
+TEST(EstimatedRun, RlsFollowsAMindChangeWithinTwoSeconds) {
+  // scenarios/beyond/mind_change_base.yaml (CGT alpha 0.2): the human's target moves from 0.3
+  // to 0.6 m at t = 3 s; the robot is not told.
+  const std::string y =
+      "extends: ../beyond/mind_change_base.yaml\nname: t\ncontroller:\n  human_model: {source: "
+      "estimated, estimator: {kind: rls}}\n";
+  const RunOut est = run_text(y);
+  EXPECT_NEAR(est.at("refh_est_1", 2.99), 0.3, 1e-3);
+  for (double t = 5.0; t <= 8.0; t += 0.5)
+    EXPECT_NEAR(est.at("refh_est_1", t), 0.6, 0.05 * 0.3) << t;
+  const double tc = est.summary["estimation"]["t_converged"].get<double>();
+  EXPECT_GE(tc, 3.0);
+  EXPECT_LE(tc, 5.0);
+  // The final state: the complete-information run's (the mind change known at once).
+  const RunOut known = run_text("extends: ../beyond/mind_change_base.yaml\nname: t\n");
+  EXPECT_NEAR(est.summary["final_state"][0].get<double>(),
+              known.summary["final_state"][0].get<double>(), 1e-3);
+}
+
+TEST(EstimatedRun, KnownIsTheDefault) {
+  // source: known (written) is the run without the section, bit for bit.
+  const RunOut a = run_text(sim1(false));
+  const RunOut b = run_text(sim1(false, "controller:\n  human_model: {source: known}\n"));
+  EXPECT_EQ(a.col.at("x_1"), b.col.at("x_1"));
+  EXPECT_EQ(a.summary["costs"], b.summary["costs"]);
+  EXPECT_EQ(b.col.count("refh_est_1"), 0u);
+}
+
+}  // namespace
+}  // namespace phrisim
