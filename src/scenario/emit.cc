@@ -78,6 +78,16 @@ class EmitVisitor final : public FieldVisitor {
       depth_ = 0;
       return;
     }
+    if (depth_ == 2) {  // a section inside a flow section: a nested flow map
+      std::vector<std::string> outer = std::move(flow_);
+      flow_.clear();
+      body();
+      std::string items;
+      for (const std::string& f : flow_) items += (items.empty() ? "" : ", ") + f;
+      flow_ = std::move(outer);
+      flow_.push_back(std::string(key) + ": {" + items + "}");
+      return;
+    }
     flow_.clear();
     depth_ = 2;
     body();

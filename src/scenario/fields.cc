@@ -222,7 +222,8 @@ void visit_human_model(FieldVisitor& v, HumanModelSpec& h, const Scenario& sc) {
         for (Eigen::Index j = 0; j < c.K.cols(); ++j) h.prior_gain.push_back(c.K(i, j));
     });
   });
-  v.section("estimator", {}, [&] { visit_estimator(v, h.estimator, n); });
+  v.section("estimator", {"", "how the robot estimates the human's law"},
+            [&] { visit_estimator(v, h.estimator, n); });
   v.number("update_period", h.update_period, Range::positive, Inf::no,
            {"s", "a whole multiple of sim.dt: how often the robot re-solves its game"});
 }

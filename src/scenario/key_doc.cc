@@ -45,9 +45,10 @@ class DocVisitor final : public FieldVisitor {
       return;
     }
     if (*d.note || d.default_text) row(key, "map", d.default_text ? d.default_text : "", d, "");
-    prefix_ = std::string(key) + ".";
+    const std::string outer = prefix_;  // nested sections: human_model.prior.ref_h
+    prefix_ = outer + key + ".";
     body();
-    prefix_.clear();
+    prefix_ = outer;
   }
   void optional_section(const char* key, bool&, const Doc& d,
                         const std::function<void()>& body) override {

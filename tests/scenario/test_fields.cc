@@ -64,7 +64,7 @@ TEST(ScenarioFields, EveryLeafIsWrittenAndReadBack) {
   const std::string text =
       "plant: {dof: 1}\n"
       "task: {ref_h_schedule: [[1, [2, 0]]]}\n"
-      "controller: {alpha: 0.4, arbitration: {gain: 0.03}}\n"
+      "controller: {alpha: 0.4, arbitration: {gain: 0.03}, human_model: {source: known}}\n"
       "human: {belief: {type: lqr, alpha: 0.3}}\n"
       "video: {force_scale: 25}\n";
   const LoadedScenario l = load_scenario_text(text, "every_leaf.yaml");
