@@ -9,6 +9,7 @@
 #include <memory>
 #include <vector>
 
+#include "common/error.h"
 #include "controllers/controllers.h"
 #include "human_models/ioc.h"
 #include "runner/runner.h"
@@ -178,6 +179,36 @@ TEST(EstimatedRun, RlsFollowsAMindChangeWithinTwoSeconds) {
   const RunOut known = run_text("extends: ../beyond/mind_change_base.yaml\nname: t\n");
   EXPECT_NEAR(est.summary["final_state"][0].get<double>(),
               known.summary["final_state"][0].get<double>(), 1e-3);
+}
+
+TEST(EstimatedRun, Ur5SetPointWithinFiveMillimetresByThreeSeconds) {
+  // scenarios/estimation/ur5.yaml: MuJoCo, the wrist sensor's force, prior ref_h = ref_r.
+  const RunOut est = run_text("extends: ur5.yaml\nname: t\n");
+  for (double t = 3.0; t <= 10.0; t += 0.5) EXPECT_NEAR(est.at("refh_est_1", t), 0.6, 5e-3) << t;
+  EXPECT_EQ(est.col.at("refh_est_1")[0], 0.3);
+  EXPECT_TRUE(est.summary["estimation"]["identifiable"].get<bool>());
+}
+
+TEST(EstimatedRun, BadKeysNameTheirPlace) {
+  const std::string base = sim1(true);
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"controller.human_model.update_period=0.0015", "update_period"},
+      {"controller.human_model.estimator.forgetting=1.5", "forgetting"},
+      {"controller.human_model.prior.gain=[1, 2, 3]", "prior.gain"},
+      {"controller.human_model.estimator.kind=kalman", "kind"},
+      {"controller.type=switching", "fixed game"},
+  };
+  for (const auto& [set, what] : bad) {
+    try {
+      load_scenario_text(base, std::string(PHRISIM_SOURCE_DIR) + "/scenarios/estimation/t.yaml",
+                         {set});
+      ADD_FAILURE() << set << " was accepted";
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find(what), std::string::npos) << m;
+      EXPECT_NE(m.find(":"), std::string::npos) << m;
+    }
+  }
 }
 
 TEST(EstimatedRun, KnownIsTheDefault) {
