@@ -8,7 +8,7 @@ function(phrisim_bench name)
   target_compile_definitions(${name} PRIVATE PHRISIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endfunction()
 
-foreach(room controllers human_models scenario sim mujoco render batch arbitration memory)
+foreach(room controllers human_models scenario sim mujoco render batch arbitration estimation memory)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${room}/CMakeLists.txt")
     add_subdirectory(${room})
   endif()

@@ -1,0 +1,6 @@
+phrisim_bench(bench_estimation bench_estimation.cc)
+target_link_libraries(bench_estimation PRIVATE phrisim_sim)
+if(TARGET phrisim_mujoco)
+  target_link_libraries(bench_estimation PRIVATE phrisim_mujoco)
+  target_compile_definitions(bench_estimation PRIVATE PHRISIM_HAVE_MUJOCO=1)
+endif()
