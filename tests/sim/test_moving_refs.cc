@@ -339,3 +339,41 @@ TEST(MovingRefs, TheUr5TracksASineToUnderAMillimetre) {
 
 }  // namespace
 }  // namespace phrisim
+
+namespace phrisim {
+namespace {
+
+TEST(MovingRefs, CgtSharedReferenceIsTheWeightedMeanOfTheMovingTargets) {
+  // Different targets (the human's a sine, the robot's a min-jerk move), alpha 0.3, unequal
+  // weights: both CGT efforts act on z - z_ref(t) with z_ref(t) = pinv(Q_gt) (alpha Q_hh r_h(t)
+  // + (1 - alpha) Q_rr r_r(t)), written out here from the weights.
+  const std::string text = std::string(
+      "plant: {dof: 1, M: 10, D: 25, K: 0}\n"
+      "weights: {Qhh: [1, 1e-3], Qrr: [3, 2e-3], Rh: 5e-4, Rr: 1e-3}\n"
+      "controller: {type: cgt, alpha: 0.3}\n"
+      "sim: {duration: 3, dt: 0.001}\nmetrics: {windows: [3]}\n"
+      "task: {ref_h: {kind: sine, amplitude: 0.4, frequency: 0.5}, ref_r: {kind: min_jerk, "
+      "from: 0, to: 0.2, t0: 0.5, duration: 1.5}, feedforward: 0}\n");
+  Simulation* sim = nullptr;
+  const std::vector<Sample> rows = run_text(text, &sim);
+  const ControllerGains& k = sim->robot;
+  const Mat Qh = 0.3 * Vec((Vec(2) << 1, 1e-3).finished()).asDiagonal().toDenseMatrix();
+  const Mat Qr = 0.7 * Vec((Vec(2) << 3, 2e-3).finished()).asDiagonal().toDenseMatrix();
+  const Mat Qgt_inv = (Qh + Qr).inverse();
+  const double w = 2 * kPi * 0.5;
+  for (size_t j : {0ul, 400ul, 900ul, 1600ul, 2999ul}) {
+    const Sample& s = rows[j];
+    Vec rh(2), rr(2);
+    rh << 0.4 * std::sin(w * s.t), 0.4 * w * std::cos(w * s.t);
+    const double tau = std::clamp((s.t - 0.5) / 1.5, 0.0, 1.0);
+    rr << 0.2 * (10 * std::pow(tau, 3) - 15 * std::pow(tau, 4) + 6 * std::pow(tau, 5)),
+        0.2 * 30 * tau * tau * (1 - tau) * (1 - tau) / 1.5;
+    const Vec z_ref = Qgt_inv * (Qh * rh + Qr * rr);
+    EXPECT_NEAR(s.u_r(0), (-k.K_r * (s.z - z_ref))(0), 1e-9) << s.t;
+    EXPECT_NEAR(s.u_h(0), (-k.K_h * (s.z - z_ref))(0), 1e-9) << s.t;
+    EXPECT_NEAR((s.ref_r - rr).norm(), 0, 1e-12) << s.t;
+  }
+}
+
+}  // namespace
+}  // namespace phrisim
