@@ -272,6 +272,17 @@ void visit_human_model(FieldVisitor& v, HumanModelSpec& h, const Scenario& sc) {
            {"s", "a whole multiple of sim.dt: how often the robot re-solves its game"});
 }
 
+// controller.sharing against the step grid.
+void check_sharing(const CheckContext& k, const Scenario& s) {
+  const SharingSpec& sh = s.controller.sharing;
+  if (!sh.enabled) return;
+  if (!whole_multiple(sh.update_period, s.sim.dt))
+    k.fail(k.first_of({k.node_at({"controller", "sharing", "update_period"}),
+                       k.node_at({"controller", "sharing"})}),
+           "controller.sharing.update_period must be a whole multiple of sim.dt (got " +
+               fmt_double(sh.update_period) + " s, dt = " + fmt_double(s.sim.dt) + " s)");
+}
+
 // controller.human_model against the rest: a fixed game, update_period on the step grid.
 void check_human_model(const CheckContext& k, const Scenario& s) {
   const HumanModelSpec& h = s.controller.human_model;
@@ -559,6 +570,7 @@ void visit_scenario(FieldVisitor& v, Scenario& s) {
   v.check([&](const CheckContext& k) { check_ref_h_schedule(k, s); });
   v.check([&](const CheckContext& k) { check_delay(k, s); });
   v.check([&](const CheckContext& k) { check_human_model(k, s); });
+  v.check([&](const CheckContext& k) { check_sharing(k, s); });
   v.section("video", {}, [&] { visit_video(v, s.video); });
   v.loader_key(kSweepKey, "map", {"", "dotted key -> list of values (see below)", "none"});
 }

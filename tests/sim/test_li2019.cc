@@ -127,6 +127,20 @@ TEST(Li2019, S2TheRobotFollowsEachNashGainAndTakesOverTheWork) {
   EXPECT_EQ(r.at(40000, "sharing_failures"), 0.0);
 }
 
+TEST(Li2019, SharingUpdatePeriodIsOnTheStepGrid) {
+  try {
+    load_scenario_text(
+        "extends: " + kDir + "s1.yaml\ncontroller: {sharing: {update_period: 0.0015}}\n", "x.yaml");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("x.yaml:2:39: error: controller.sharing.update_period must "
+                                   "be a whole multiple of sim.dt"),
+        std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Li2019, SharingNeedsANashGame) {
   try {
     load_scenario_text("extends: " + kDir + "s1.yaml\ncontroller: {type: cgt}\n", "x.yaml");
