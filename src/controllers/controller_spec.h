@@ -39,6 +39,9 @@ struct HumanModelSpec {
                                    // with Qhh := Qrr, Rh := Rr when not written
   EstimatorSpec estimator;
   double update_period = 0.01;  // s, a whole multiple of sim.dt
+  // A re-solve only when the estimate moved by more than this (relative: ||dK_h|| / ||K_h||,
+  // |ds_h| / (|s_h| + 1 mm)) since the last one; 0 = every update_period.
+  double min_change = 1e-6;
 };
 
 struct ControllerSpec {

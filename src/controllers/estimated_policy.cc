@@ -31,7 +31,7 @@ Mat pinv_sym(const Mat& S) {
 
 EstimatedPolicy::EstimatedPolicy(const Game& truth, ControllerType type, double alpha,
                                  const HumanModelSpec& spec, double dt, HumanWeightsFit fit)
-    : type_(type), alpha_(alpha), dt_(dt), fit_(std::move(fit)) {
+    : type_(type), alpha_(alpha), dt_(dt), min_change_(spec.min_change), fit_(std::move(fit)) {
   const int n = truth.dof(), ns = truth.n_state();
   truth_ = solve_controller(truth, type, alpha);
   if (!truth_.ok())
@@ -102,7 +102,13 @@ void EstimatedPolicy::update(long k, double t, const Vec& z, const Vec& u_h_prev
     const HumanEstimate& e = estimator_->estimate();
     if (e.identifiable) {
       stats_.identified = true;
-      resolve(e.K_h, e.s_h);
+      const bool moved = solved_K_.size() == 0 || min_change_ <= 0 ||
+                         (e.K_h - solved_K_).norm() > min_change_ * solved_K_.norm() ||
+                         (e.s_h - solved_s_).norm() > min_change_ * (solved_s_.norm() + 1e-3);
+      if (moved && resolve(e.K_h, e.s_h)) {
+        solved_K_ = e.K_h;
+        solved_s_ = e.s_h;
+      }
     }
   }
   z_prev_ = z;

@@ -1,7 +1,7 @@
 // The robot that does not know the human (controller.human_model.source: estimated;
 // interface.md "What the robot knows about the human"): each step it feeds a HumanEstimator
 // with what a robot sees (the state, the measured force f_meas, its own effort) and every
-// update_period re-solves its game from the estimate:
+// update_period re-solves its game from the estimate (when it moved by more than min_change):
 //   NCGT, LQR  best response to the estimated law: K_r from the CARE on
 //              (A - B_h K_h, B_r, Q_r + K_h' R_rh K_h, R_r), s_r = ref_r;
 //   CGT        the human's weights by the inverse step of IOC on the estimated gain (R_h is
@@ -66,8 +66,10 @@ class EstimatedPolicy : public RobotPolicy {
   bool resolve(const Mat& K_h, const Vec& s_h);  // true when the gains were replaced
 
   ControllerType type_;
-  double alpha_, dt_;
+  double alpha_, dt_, min_change_;
   long period_steps_;
+  Mat solved_K_;  // the estimate of the last successful re-solve
+  Vec solved_s_;
   Mat prior_Rh_;      // CGT: the R_h the robot assumes (R_r)
   Game belief_game_;  // the robot's belief: its own weights, the estimated human's
   ControllerGains truth_, robot_;

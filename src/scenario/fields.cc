@@ -226,6 +226,10 @@ void visit_human_model(FieldVisitor& v, HumanModelSpec& h, const Scenario& sc) {
             [&] { visit_estimator(v, h.estimator, n); });
   v.number("update_period", h.update_period, Range::positive, Inf::no,
            {"s", "a whole multiple of sim.dt: how often the robot re-solves its game"});
+  v.number("min_change", h.min_change, Range::nonneg, Inf::no,
+           {"",
+            "re-solve only when the estimate moved by more than this (relative) since the "
+            "last re-solve; 0 = every update_period"});
 }
 
 // controller.human_model against the rest: a fixed game, update_period on the step grid.

@@ -122,7 +122,9 @@ TEST(EstimatedRun, CgtWrongPriorReachesTheCompleteInformationRun) {
   EXPECT_LT(std::abs(e["ref_h_error"][0].get<double>()), 1e-3);
   EXPECT_LT(e["gain_rel_error"].get<double>(), 0.01);
   EXPECT_TRUE(e["identifiable"].get<bool>());
-  EXPECT_EQ(e["updates"].get<long>(), 1000);  // every 10 ms over 10 s
+  // re-solved while the estimate moves (min_change 1e-6), at most every 10 ms over 10 s
+  EXPECT_GE(e["updates"].get<long>(), 1);
+  EXPECT_LE(e["updates"].get<long>(), 1000);
   EXPECT_LE(e["t_converged"].get<double>(), 3.0);
   // The robot starts from its prior: the shared reference of ref_h = 0.5, K_r of the prior.
   EXPECT_EQ(est.col.at("refh_est_1")[0], 0.5);
