@@ -6,7 +6,9 @@
 #include <utility>
 #include <vector>
 
+#include "common/types.h"
 #include "controllers/game.h"
+#include "controllers/human_estimator.h"
 
 namespace phrisim {
 
@@ -39,6 +41,36 @@ struct EnergyTankSpec {
   double min = 0.01;
 };
 
+// controller.sharing (Li et al. 2019's sharing rule, docs/li2019.md): the robot estimates the
+// human's Ph with Li's observer and re-solves its gain every update_period with the weight
+// Q_r = C(t) - Qh_est. NCGT only.
+struct SharingSpec {
+  bool enabled = false;  // true when controller.sharing is given
+  Mat C;                 // 2n x 2n, the total weight at t = 0
+  // [[t, C], ...]: C from t on (piecewise constant; `C` before the first).
+  std::vector<std::pair<double, Mat>> C_schedule;
+  double update_period = 0.001;     // s, a whole multiple of sim.dt
+  std::string human = "nash";       // the ideal human's law: nash (fixed) | best_response
+  std::string qh_est = "diagonal";  // Qh_est as used in Q_r: diagonal (Li's code) | full
+  Mat gamma;                        // 2n x 2n: the observer's adaptation gain
+  Mat observer_gain;                // 2n x 2n: the observer's Gamma
+};
+
+// What the robot knows about the human (controller.human_model; interface.md): the true law
+// (known, the paper's complete information) or an online estimate from the state and f_meas.
+struct HumanModelSpec {
+  bool enabled = false;            // the section is written
+  bool estimated = false;          // source: estimated
+  Vec prior_ref_h;                 // 2n; the loader fills in task.ref_r when not written
+  std::vector<double> prior_gain;  // n x 2n row-major; the loader fills in the human's LQR gain
+                                   // with Qhh := Qrr, Rh := Rr when not written
+  EstimatorSpec estimator;
+  double update_period = 0.01;  // s, a whole multiple of sim.dt
+  // A re-solve only when the estimate moved by more than this (relative: ||dK_h|| / ||K_h||,
+  // |ds_h| / (|s_h| + 1 mm)) since the last one; 0 = every update_period.
+  double min_change = 1e-6;
+};
+
 struct ControllerSpec {
   // With switching: the controller active at t = 0 (human leads iff alpha >= threshold).
   ControllerType type = ControllerType::cgt;
@@ -48,6 +80,8 @@ struct ControllerSpec {
   ArbitrationSpec arbitration;
   SwitchingSpec switch_spec;
   EnergyTankSpec energy_tank = {};
+  SharingSpec sharing;
+  HumanModelSpec human_model;
 };
 
 }  // namespace phrisim

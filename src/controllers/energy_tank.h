@@ -58,7 +58,13 @@ class EnergyTankPolicy : public RobotPolicy {
   ControllerType active() const override { return inner_->active(); }
   std::vector<SwitchEvent> switches() const override { return inner_->switches(); }
   bool fixed() const override { return false; }  // stepped: the tank has state
+  // The wrapped policy's columns, measurements and belief pass through the tank.
+  std::vector<std::string> extra_columns() const override { return inner_->extra_columns(); }
+  void extra_values(std::vector<double>& out) const override { inner_->extra_values(out); }
+  void sense(const Vec& f_meas) override { inner_->sense(f_meas); }
+  const RobotBelief* belief() const override { return inner_->belief(); }
 
+  const RobotPolicy& inner() const { return *inner_; }
   const double* level() const { return &T_; }
   long limited_steps() const { return limited_steps_; }
 

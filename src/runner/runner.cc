@@ -13,6 +13,7 @@
 #include "controllers/energy_tank.h"
 #include "human_models/human.h"
 #include "render/video_recorder.h"
+#include "runner/estimation_summary.h"
 #include "runner/from_scenario.h"
 #include "runner/output_dir.h"
 #include "runner/safety.h"
@@ -216,8 +217,9 @@ Simulation::Simulation(const Scenario& sc, const RunOptions& opt)
     policy = std::move(t);
   }
   engine = make_engine(sc, opt);
-  closed_form = !opt.stepped && policy->fixed() && sc.sim.engine == "linear" && human->is_ideal() &&
-                !sc.human.arm_mass.value_or(0.0) && !sc.controller.energy_tank.enabled;
+  closed_form = !opt.stepped && !sc.task.moving() && policy->fixed() && sc.sim.engine == "linear" &&
+                human->is_ideal() && !sc.human.arm_mass.value_or(0.0) &&
+                !sc.controller.energy_tank.enabled;
 }
 
 LoopResult Simulation::run(const Scenario& sc, const LoopOutputs& out) {
@@ -272,6 +274,7 @@ PointOutcome simulate_point(const ScenarioPoint& point, const RunOptions& opt,
     cols.dof = sc.dof();
     cols.alpha_active = uses_arbitration(sc);
     cols.ref_h = !sc.task.ref_h_schedule.empty();
+    if (sc.task.moving()) cols.ref_h = cols.ref_r = true;  // moving references
     cols.engine_extras = sim.engine->extra_columns();
     std::unique_ptr<EnergyMonitor> energy;
     if (sc.metrics.energy) {
@@ -284,6 +287,13 @@ PointOutcome simulate_point(const ScenarioPoint& point, const RunOptions& opt,
       if (sim.tank) energy->report_tank(sim.tank->level());
       summary["stability"] = stability_summary(sc, sim.robot.K_r, *sim.human);
     }
+    for (const std::string& c : sim.policy->extra_columns()) cols.engine_extras.push_back(c);
+    // controller.human_model: estimated: the estimate's columns and summary block.
+    const RobotPolicy* own = sim.tank ? &sim.tank->inner() : sim.policy.get();  // under a tank
+    const auto* estimating = dynamic_cast<const EstimatedPolicy*>(own);
+    cols.estimation = estimating != nullptr;
+    std::unique_ptr<EstimationTracker> tracker;
+    if (estimating) tracker = std::make_unique<EstimationTracker>(sc.task.ref_r);
     const std::unique_ptr<TrajectorySink> traj = open_trajectory(cols);
     std::unique_ptr<VideoRecorder> video;
     LoopOutputs out;
@@ -294,6 +304,7 @@ PointOutcome simulate_point(const ScenarioPoint& point, const RunOptions& opt,
     out.stop = &stop;
     out.on_output = [&](const Sample& s) {
       traj->write(s);
+      if (tracker) tracker->add(s);
       if (traj->failed())
         stop = -1;
       else if (opt.stop && opt.stop->load(std::memory_order_relaxed) != 0)
@@ -338,6 +349,7 @@ PointOutcome simulate_point(const ScenarioPoint& point, const RunOptions& opt,
       summary["switches"] = sw;
       summary["alpha_final"] = sim.policy->alpha();
     }
+    if (tracker) summary["estimation"] = tracker->json(*estimating, sim.human->law_gain());
     const auto warnings = sim.engine->warnings();
     if (!warnings.empty()) summary["warnings"] = warnings;
     outcome.ok = r.ok;

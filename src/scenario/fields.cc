@@ -15,6 +15,7 @@
 #include <string>
 
 #include "common/numfmt.h"
+#include "controllers/care.h"
 #include "scenario/convert.h"
 #include "scenario/yaml_tree.h"
 
@@ -52,10 +53,23 @@ void visit_plant(FieldVisitor& v, Plant& p) {
 void visit_task(FieldVisitor& v, TaskSpec& t, int n) {
   const Size n2 = state_size(n);
   v.state_vector("z0", t.z0, n2, 0.0, {"m, m/s", "the start state"});
-  v.state_vector("ref_h", t.ref_h, n2, 1.0, {"m, m/s", "the human's target (paper: `[1, 0]`)"});
-  v.state_vector("ref_r", t.ref_r, n2, 0.5, {"m, m/s", "the robot's target (paper: `[0.5, 0]`)"});
+  v.reference("ref_h", t.ref_h, t.ref_h_traj, n2, 1.0,
+              {"m, m/s", "the human's target (paper: `[1, 0]`), or a moving one"});
+  v.reference("ref_r", t.ref_r, t.ref_r_traj, n2, 0.5,
+              {"m, m/s", "the robot's target (paper: `[0.5, 0]`), or a moving one"});
+  v.optional_number("feedforward", t.feedforward, Range::nonneg,
+                    {"",
+                     "moving references: the fraction of the reference's inverse dynamics "
+                     "the players add (0 = feedback only, as Li et al. 2019)",
+                     "1"});
   v.vector_schedule("ref_h_schedule", t.ref_h_schedule, n2, "ref_h", Range::positive,
                     {"s; m, m/s", "the human's target from each t on (see below)", "`[]` (none)"});
+  v.check([&](const CheckContext& k) {
+    if (t.moving() && !t.ref_h_schedule.empty())
+      k.fail(k.node("ref_h_schedule"),
+             "task.ref_h_schedule cannot be combined with a moving task.ref_h or task.ref_r "
+             "(a trajectory)");
+  });
 }
 
 void visit_weights(FieldVisitor& v, Weights& w, int n) {
@@ -129,7 +143,34 @@ void visit_energy_tank(FieldVisitor& v, EnergyTankSpec& t) {
   });
 }
 
-void visit_controller(FieldVisitor& v, ControllerSpec& c) {
+void visit_sharing(FieldVisitor& v, SharingSpec& s, const ControllerSpec& c, int n) {
+  const Size n2 = state_size(n);
+  v.matrix("C", s.C, n2, Definite::psd, 1.0, 0.0,
+           {"", "the total weight: the robot's is Q_r = C - Qh_est"});
+  v.matrix_schedule("C_schedule", s.C_schedule, n2, Definite::psd, "C", Range::positive,
+                    {"s", "C from each t on (piecewise constant)", "`[]` (none)"});
+  v.number("update_period", s.update_period, Range::positive, Inf::no,
+           {"s", "how often the robot re-solves its gain; a whole multiple of sim.dt"});
+  v.choice("human", s.human, {"nash", "best_response"},
+           {"",
+            "the ideal human's law: the Nash gain at t = 0, or the best response to the "
+            "robot's current gain"});
+  v.choice("qh_est", s.qh_est, {"diagonal", "full"},
+           {"", "the part of Qh_est that Q_r = C - Qh_est uses (Li's code: the diagonal)"});
+  v.matrix("gamma", s.gamma, n2, Definite::psd, 1.0, 1.0,
+           {"", "the observer's adaptation gain (Li: alpha)"});
+  v.matrix("observer_gain", s.observer_gain, n2, Definite::psd, 20.0, 20.0,
+           {"1/s", "the observer's Gamma"});
+  v.check([&](const CheckContext& k) {
+    if (c.type != ControllerType::ncgt || c.switching || c.arbitration.enabled ||
+        !c.alpha_schedule.empty())
+      k.fail(k.section_node(),
+             "controller.sharing needs controller.type: ncgt with a number alpha (no "
+             "arbitration or switching)");
+  });
+}
+
+void visit_controller(FieldVisitor& v, ControllerSpec& c, int n) {
   std::string type = c.switching ? "switching" : to_string(c.type);
   v.choice("type", type, {"cgt", "lqr", "ncgt", "switching"},
            {"", "with `switching` the typed type is the controller active at t = 0"});
@@ -148,6 +189,10 @@ void visit_controller(FieldVisitor& v, ControllerSpec& c) {
   v.optional_section("energy_tank", c.energy_tank.written,
                      {"", "a tank around the robot's effort (docs/safety.md)", "absent"},
                      [&] { visit_energy_tank(v, c.energy_tank); });
+  v.optional_section(
+      "sharing", c.sharing.enabled,
+      {"", "Li et al. 2019's sharing rule (docs/li2019.md); needs `type: ncgt`", "absent"},
+      [&] { visit_sharing(v, c.sharing, c, n); });
   v.check([&](const CheckContext& k) {
     const SwitchingSpec& S = c.switch_spec;
     if (c.switching && S.human_leads == S.robot_leads)
@@ -164,6 +209,122 @@ void visit_controller(FieldVisitor& v, ControllerSpec& c) {
       a0 = std::clamp(a0, c.arbitration.alpha_min, c.arbitration.alpha_max);
     c.type = a0 >= S.threshold ? S.human_leads : S.robot_leads;
   });
+}
+
+// controller.human_model (interface.md "What the robot knows about the human").
+void visit_estimator(FieldVisitor& v, EstimatorSpec& e, int n) {
+  std::string kind = to_string(e.kind);
+  v.choice("kind", kind, {"rls", "observer", "force"},
+           {"",
+            "rls: least squares on u_h = -K_h z + c; observer: Li et al. 2019; force: the "
+            "target moved along the integrated measured force"});
+  e.kind = kind == "observer" ? EstimatorKind::observer
+           : kind == "force"  ? EstimatorKind::force
+                              : EstimatorKind::rls;
+  v.number("forgetting", e.forgetting, Range::positive, Inf::no,
+           {"", "per sample, in (0, 1]; rls, and the information matrix of `identifiable`"});
+  v.check([&](const CheckContext& k) {
+    if (e.forgetting > 1)
+      k.fail(k.node("forgetting"),
+             "controller.human_model.estimator.forgetting must be in (0, "
+             "1] (got " +
+                 fmt_double(e.forgetting) + ")");
+  });
+  v.boolean("directional", e.directional,
+            {"", "rls: forget only along the direction each sample informs (no wind-up at rest)"});
+  v.number("initial_covariance", e.initial_covariance, Range::positive, Inf::no,
+           {"", "rls: P0 = this * I"});
+  v.number("jump_threshold", e.jump_threshold, Range::nonneg, Inf::no,
+           {"",
+            "rls: a prediction error above this many running RMS resets c (a new target); 0 = "
+            "off"});
+  const Size n2 = state_size(n);
+  v.matrix("gamma", e.gamma_matrix, n2, Definite::psd, 1.0, 1.0,
+           {"", "observer: the adaptation gain of Ph_est (a number times I, a diagonal or rows)"});
+  v.matrix("observer_gain", e.observer_gain, n2, Definite::psd, 20.0, 20.0,
+           {"1/s", "observer: Gamma of the state observer"});
+  v.number("bias_gain", e.bias_gain, Range::nonneg, Inf::no,
+           {"", "observer: adaptation gain of the intercept c (0: Li's law without one)"});
+  v.number("force_gain", e.force_gain, Range::any, Inf::no,
+           {"m/(N s)", "force: the target's speed per newton measured"});
+  v.number("identifiable_rcond", e.identifiable_rcond, Range::open01, Inf::no,
+           {"", "identifiable while the scaled information matrix's conditioning exceeds it"});
+}
+
+void visit_human_model(FieldVisitor& v, HumanModelSpec& h, const Scenario& sc) {
+  const int n = sc.dof();
+  std::string source = h.estimated ? "estimated" : "known";
+  v.choice("source", source, {"known", "estimated"},
+           {"", "known: the true ref_h, Qhh, Rh (complete information); estimated: online"});
+  h.estimated = source == "estimated";
+  v.section("prior", {"", "the robot's first guess"}, [&] {
+    v.state_vector("ref_h", h.prior_ref_h, state_size(n), 0.0, {"m, m/s", "", "`task.ref_r`"});
+    v.check([&](const CheckContext& k) {
+      if (!k.node("ref_h")) h.prior_ref_h = sc.task.ref_r;
+    });
+    v.number_list("gain", h.prior_gain, "numbers (K_h row by row, n x 2n)",
+                  {"", "K_h row by row", "the human's LQR gain with Qhh := Qrr, Rh := Rr"});
+    v.check([&](const CheckContext& k) {
+      const YNode* g = k.node("gain");
+      if (g) {
+        if (h.prior_gain.size() != static_cast<size_t>(2 * n * n))
+          k.fail(g, "controller.human_model.prior.gain must hold n x 2n = " +
+                        std::to_string(2 * n * n) + " numbers, row by row (got " +
+                        std::to_string(h.prior_gain.size()) + ")");
+        return;
+      }
+      if (!h.enabled) return;
+      const PlantStateSpace ss = plant_state_space(sc.plant);
+      const CareResult c = solve_care(ss.A, ss.B, sc.weights.Qrr, sc.weights.Rr);
+      if (!c.ok())
+        k.fail(nullptr,
+               "controller.human_model.prior: the default gain (the LQR gain of Qrr, "
+               "Rr) cannot be solved: " +
+                   c.message);
+      h.prior_gain.clear();
+      for (Eigen::Index i = 0; i < c.K.rows(); ++i)
+        for (Eigen::Index j = 0; j < c.K.cols(); ++j) h.prior_gain.push_back(c.K(i, j));
+    });
+  });
+  v.section("estimator", {"", "how the robot estimates the human's law"},
+            [&] { visit_estimator(v, h.estimator, n); });
+  v.number("update_period", h.update_period, Range::positive, Inf::no,
+           {"s", "a whole multiple of sim.dt: how often the robot re-solves its game"});
+  v.number("min_change", h.min_change, Range::nonneg, Inf::no,
+           {"",
+            "re-solve only when the estimate moved by more than this (relative) since the "
+            "last re-solve; 0 = every update_period"});
+}
+
+// controller.sharing against the step grid.
+void check_sharing(const CheckContext& k, const Scenario& s) {
+  const SharingSpec& sh = s.controller.sharing;
+  if (!sh.enabled) return;
+  if (!whole_multiple(sh.update_period, s.sim.dt))
+    k.fail(k.first_of({k.node_at({"controller", "sharing", "update_period"}),
+                       k.node_at({"controller", "sharing"})}),
+           "controller.sharing.update_period must be a whole multiple of sim.dt (got " +
+               fmt_double(sh.update_period) + " s, dt = " + fmt_double(s.sim.dt) + " s)");
+}
+
+// controller.human_model against the rest: a fixed game, update_period on the step grid.
+void check_human_model(const CheckContext& k, const Scenario& s) {
+  const HumanModelSpec& h = s.controller.human_model;
+  if (!h.enabled || !h.estimated) return;
+  const ControllerSpec& c = s.controller;
+  if (c.sharing.enabled)
+    k.fail(k.node_at({"controller", "sharing"}),
+           "controller.sharing runs its own observer: it cannot be combined with "
+           "controller.human_model.source: estimated");
+  if (c.switching || c.arbitration.enabled || !c.alpha_schedule.empty())
+    k.fail(k.node_at({"controller", "human_model", "source"}),
+           "controller.human_model.source: estimated needs a fixed game (controller.type cgt, "
+           "lqr or ncgt and a constant alpha)");
+  if (!whole_multiple(h.update_period, s.sim.dt))
+    k.fail(k.first_of({k.node_at({"controller", "human_model", "update_period"}),
+                       k.node_at({"controller", "human_model"})}),
+           "controller.human_model.update_period must be a whole multiple of sim.dt (got " +
+               fmt_double(h.update_period) + " s, dt = " + fmt_double(s.sim.dt) + " s)");
 }
 
 void visit_noise(FieldVisitor& v, NoiseSpec& s) {
@@ -433,12 +594,19 @@ void visit_scenario(FieldVisitor& v, Scenario& s) {
   v.section("plant", {}, [&] { visit_plant(v, s.plant); });
   v.section("task", {}, [&] { visit_task(v, s.task, s.dof()); });
   v.section("weights", {}, [&] { visit_weights(v, s.weights, s.dof()); });
-  v.section("controller", {}, [&] { visit_controller(v, s.controller); });
+  v.section("controller", {}, [&] {
+    visit_controller(v, s.controller, s.dof());
+    v.optional_section("human_model", s.controller.human_model.enabled,
+                       {"", "what the robot knows about the human", "absent (known)"},
+                       [&] { visit_human_model(v, s.controller.human_model, s); });
+  });
   v.section("human", {}, [&] { visit_human(v, s.human); });
   v.section("sim", {}, [&] { visit_sim(v, s.sim, s.dof()); });
   v.section("metrics", {}, [&] { visit_metrics(v, s.metrics, s.sim.duration); });
   v.check([&](const CheckContext& k) { check_ref_h_schedule(k, s); });
   v.check([&](const CheckContext& k) { check_delay(k, s); });
+  v.check([&](const CheckContext& k) { check_human_model(k, s); });
+  v.check([&](const CheckContext& k) { check_sharing(k, s); });
   v.section("video", {}, [&] { visit_video(v, s.video); });
   v.loader_key(kSweepKey, "map", {"", "dotted key -> list of values (see below)", "none"});
 }

@@ -45,9 +45,10 @@ class DocVisitor final : public FieldVisitor {
       return;
     }
     if (*d.note || d.default_text) row(key, "map", d.default_text ? d.default_text : "", d, "");
-    prefix_ = std::string(key) + ".";
+    const std::string outer = prefix_;  // nested sections: human_model.prior.ref_h
+    prefix_ = outer + key + ".";
     body();
-    prefix_.clear();
+    prefix_ = outer;
   }
   void optional_section(const char* key, bool&, const Doc& d,
                         const std::function<void()>& body) override {
@@ -100,6 +101,19 @@ class DocVisitor final : public FieldVisitor {
   void state_vector(const char* k, Vec&, const Size& size, double pos, const Doc& d) override {
     row(k, "vector " + dof_words(size),
         pos == 0 ? "all zeros" : code("[" + num(pos) + " (n times), 0 (n times)]"), d, "");
+  }
+  void reference(const char* k, Vec&, std::optional<RefTrajectory>&, const Size& size, double pos,
+                 const Doc& d) override {
+    row(k, "vector " + dof_words(size) + " or trajectory",
+        pos == 0 ? "all zeros" : code("[" + num(pos) + " (n times), 0 (n times)]"), d,
+        "trajectory: `{kind: sine}` (or multisine, min_jerk, table; see below)");
+  }
+  void matrix_schedule(const char* k, std::vector<std::pair<double, Mat>>&, const Size& size,
+                       Definite def, const char* value_name, Range times, const Doc& d) override {
+    const std::string n = dof_words(size);
+    row(k, "list of `[t, " + std::string(value_name) + "]` pairs", "", d,
+        "t " + range_words(times) + " strictly increasing; " + value_name + " a matrix " + n +
+            " x " + n + " (" + (def == Definite::spd ? "SPD" : "PSD") + ")");
   }
   void vector_schedule(const char* k, std::vector<std::pair<double, Vec>>&, const Size& size,
                        const char* value_name, Range times, const Doc& d) override {
