@@ -498,6 +498,7 @@ class LoadVisitor final : public FieldVisitor, public CheckContext {
                           std::vector<std::pair<double, double>>& schedule, Range values,
                           Range times, const char* map_hint, const Doc&) override;
   void number_list(const char* key, std::vector<double>& x, const char* what, const Doc&) override;
+  void number_rows(const char* key, std::vector<double>& x, const char* what, const Doc&) override;
   void name_list(const char* key, std::vector<std::string>& x,
                  std::initializer_list<const char*> names, const Size& size, const char* item,
                  const Doc&) override {
@@ -723,6 +724,26 @@ void LoadVisitor::number_list(const char* key, std::vector<double>& x, const cha
   x.clear();
   for (size_t i = 0; i < list->items.size(); ++i)
     x.push_back(c_.number(list->items[i], p + "[" + std::to_string(i) + "]"));
+}
+
+void LoadVisitor::number_rows(const char* key, std::vector<double>& x, const char* what,
+                              const Doc& doc) {
+  const YNode* list = get(key);
+  if (!list || !list->is_seq() || list->items.empty() || !list->items[0].is_seq())
+    return number_list(key, x, what, doc);  // flat (or an error in number_list's words)
+  const std::string p = key_path(key);
+  x.clear();
+  const size_t cols = list->items[0].items.size();
+  for (size_t i = 0; i < list->items.size(); ++i) {
+    const YNode& row = list->items[i];
+    const std::string pi = p + "[" + std::to_string(i) + "]";
+    if (!row.is_seq() || row.items.size() != cols || cols == 0)
+      c_.fail(row.loc, pi + ": expected a row of " + std::to_string(cols) +
+                           " numbers like the first (rows [[...], ...] of " + what + "), got " +
+                           describe(row));
+    for (size_t j = 0; j < cols; ++j)
+      x.push_back(c_.number(row.items[j], pi + "[" + std::to_string(j) + "]"));
+  }
 }
 
 }  // namespace

@@ -129,6 +129,12 @@ class FieldVisitor {
   // A non-empty list of numbers (`what`: what the list holds, for messages).
   virtual void number_list(const char* key, std::vector<double>& x, const char* what,
                            const Doc& doc) = 0;
+  // A matrix kept row by row in `x`: read as a list of rows [[...], ...] (interface.md) or as
+  // one flat list; written, documented and compared as number_list (the flat form).
+  virtual void number_rows(const char* key, std::vector<double>& x, const char* what,
+                           const Doc& doc) {
+    number_list(key, x, what, doc);
+  }
   // A list of size.rows distinct names out of `names` (`item`: what one is called).
   virtual void name_list(const char* key, std::vector<std::string>& x,
                          std::initializer_list<const char*> names, const Size& size,

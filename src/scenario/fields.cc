@@ -262,15 +262,16 @@ void visit_human_model(FieldVisitor& v, HumanModelSpec& h, const Scenario& sc) {
     v.check([&](const CheckContext& k) {
       if (!k.node("ref_h")) h.prior_ref_h = sc.task.ref_r;
     });
-    v.number_list("gain", h.prior_gain, "numbers (K_h row by row, n x 2n)",
-                  {"", "K_h row by row", "the human's LQR gain with Qhh := Qrr, Rh := Rr"});
+    v.number_rows("gain", h.prior_gain, "numbers (K_h, n x 2n)",
+                  {"", "K_h, n rows of 2n: [[...], ...] (or one list, row by row)",
+                   "the human's LQR gain with Qhh := Qrr, Rh := Rr"});
     v.check([&](const CheckContext& k) {
       const YNode* g = k.node("gain");
       if (g) {
         if (h.prior_gain.size() != static_cast<size_t>(2 * n * n))
-          k.fail(g, "controller.human_model.prior.gain must hold n x 2n = " +
-                        std::to_string(2 * n * n) + " numbers, row by row (got " +
-                        std::to_string(h.prior_gain.size()) + ")");
+          k.fail(g, "controller.human_model.prior.gain must be n x 2n = " + std::to_string(n) +
+                        " x " + std::to_string(2 * n) + " (got " +
+                        std::to_string(h.prior_gain.size()) + " numbers)");
         return;
       }
       if (!h.enabled) return;

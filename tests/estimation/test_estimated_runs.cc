@@ -191,12 +191,30 @@ TEST(EstimatedRun, Ur5SetPointWithinFiveMillimetresByThreeSeconds) {
   EXPECT_TRUE(est.summary["estimation"]["identifiable"].get<bool>());
 }
 
+TEST(EstimatedRun, PriorGainReadsRowsAsTheContractWritesThem) {
+  // interface.md: prior: {gain: [[...]]} (n rows of 2n); one flat list, row by row, is the same.
+  const std::string base = sim1(true);
+  const std::string file = std::string(PHRISIM_SOURCE_DIR) + "/scenarios/estimation/t.yaml";
+  const Scenario rows =
+      load_scenario_text(base, file, {"controller.human_model.prior.gain=[[30, 4.5]]"})
+          .points.at(0)
+          .scenario;
+  const Scenario flat =
+      load_scenario_text(base, file, {"controller.human_model.prior.gain=[30, 4.5]"})
+          .points.at(0)
+          .scenario;
+  EXPECT_EQ(rows.controller.human_model.prior_gain, (std::vector<double>{30, 4.5}));
+  EXPECT_EQ(flat.controller.human_model.prior_gain, rows.controller.human_model.prior_gain);
+}
+
 TEST(EstimatedRun, BadKeysNameTheirPlace) {
   const std::string base = sim1(true);
   const std::vector<std::pair<std::string, std::string>> bad = {
       {"controller.human_model.update_period=0.0015", "update_period"},
       {"controller.human_model.estimator.forgetting=1.5", "forgetting"},
       {"controller.human_model.prior.gain=[1, 2, 3]", "prior.gain"},
+      {"controller.human_model.prior.gain=[[1, 2], [3]]", "prior.gain[1]"},
+      {"controller.human_model.prior.gain=[[1, 2], [3, 4]]", "1 x 2"},
       {"controller.human_model.estimator.kind=kalman", "kind"},
       {"controller.type=switching", "fixed game"},
   };
