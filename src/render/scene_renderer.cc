@@ -26,6 +26,8 @@ constexpr double kArrowsForward = 0.08;  // m towards the camera: arrows in fron
 constexpr float kHumanRgba[4] = {0.92f, 0.22f, 0.18f, 1.0f};
 constexpr float kRobotRgba[4] = {0.20f, 0.45f, 1.00f, 1.0f};
 constexpr float kSharedRgba[4] = {0.20f, 0.85f, 0.35f, 1.0f};
+// The robot's estimate of the human's target (controller.human_model: estimated).
+constexpr float kEstimateRgba[4] = {1.00f, 0.62f, 0.10f, 0.85f};
 constexpr float kTraceRgb[3] = {1.0f, 0.45f, 0.10f};
 
 struct ModelDeleter {
@@ -340,6 +342,7 @@ struct SceneRenderer::Impl {
     add_sphere(task_point(ee_start, s.ref_r.size() ? s.ref_r : setup.ref_r), 0.03, kRobotRgba);
     const Vec& shared = from_sample ? s.shared_ref : setup.shared_ref;
     if (shared.size()) add_sphere(task_point(ee_start, shared), 0.035, kSharedRgba);
+    if (s.refh_est.size()) add_sphere(task_point(ee_start, s.refh_est), 0.022, kEstimateRgba);
     // Arrows: the measured human force above the handle, the robot's effort below it.
     add_arrow(ee, s.f_meas, 0.05, kHumanRgba);
     add_arrow(ee, s.u_r, -0.05, kRobotRgba);
@@ -364,9 +367,10 @@ struct SceneRenderer::Impl {
     mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, labels, values, &rcon->con);
     char legend[256];
     std::snprintf(legend, sizeof legend,
-                  "red: human (force, ref)\nblue: robot (effort, ref)%s\n"
+                  "red: human (force, ref)\nblue: robot (effort, ref)%s%s\n"
                   "arrows: 10 cm = %.3g N",
                   setup.shared_ref.size() || setup.switching ? "\ngreen: shared ref" : "",
+                  s.refh_est.size() ? "\norange: robot's estimate of the human ref" : "",
                   0.1 * newton_per_metre);
     mjr_overlay(mjFONT_NORMAL, mjGRID_BOTTOMRIGHT, viewport, legend, nullptr, &rcon->con);
     // The strip chart's caption, just above its panel (drawn after the read-back).
