@@ -17,6 +17,7 @@ SCRIPTS = {  # script: the arguments of a call whose results folder does not exi
     "plot_batch.py": ["missing", "fig4"],
     "plot_beyond.py": ["--phrisim", "missing/phrisim", "--results", "missing"],
     "plot_li2019.py": ["--phrisim", "missing/phrisim", "--results", "missing"],
+    "plot_estimation.py": ["--phrisim", "missing/phrisim", "--results", "missing"],
 }
 
 
