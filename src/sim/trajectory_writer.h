@@ -27,7 +27,7 @@ struct TrajectoryColumns {
   // metrics.energy: `P_h`, `P_r` and these names, their values from Sample::safety (last).
   bool energy = false;
   std::vector<std::string> safety = {};
-  bool ref_r = false;                      // `refr_1..refr_2n` (moving references)
+  bool ref_r = false;  // `refr_1..refr_2n` (moving references)
   // `refh_est_1..refh_est_2n`, `kh_est_<i>_<j>`, `kr_<i>_<j>` (controller.human_model:
   // estimated; i, j 1-based row and column)
   bool estimation = false;
