@@ -26,7 +26,16 @@ echo "== UR5 in 6 DOF against the linear model"
 echo "== beyond the paper (a human that changes its mind)"
 "$py" "$root/scripts/plot_beyond.py" --phrisim "$phrisim" --results "$work/beyond" -o "$work/plots" >/dev/null
 
-for f in fig1 fig2 fig3 fig4 fig5_alpha0.5 fig6_human_cost six_dof mind_change; do
+echo "== online estimation of the human"
+"$py" "$root/scripts/plot_estimation.py" --phrisim "$phrisim" --results "$work/estimation" -o "$work/plots" >/dev/null
+
+echo "== interaction safety (stability maps, the stiffening human)"
+"$py" "$root/scripts/plot_safety.py" --phrisim "$phrisim" --results "$work/safety" -o "$work/plots" >/dev/null
+
+for f in fig1 fig2 fig3 fig4 fig5_alpha0.5 fig6_human_cost six_dof mind_change estimation_mind_change; do
   cp "$work/plots/$f.png" "$fig/$f.png"
+done
+for f in stability_map stiffening; do
+  cp "$work/plots/$f.png" "$fig/safety_$f.png"
 done
 echo "docs/figures updated from $work"
