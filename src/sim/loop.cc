@@ -61,6 +61,16 @@ void set_shared_ref(Sample& s, const ControllerGains& g) {
     s.shared_ref.resize(0);
 }
 
+// The closed form's divergence check (the stepped loop's is the engine's): |z| beyond
+// kDivergenceBound or not finite ends the run `diverged` at s.t.
+bool diverged_at(const Sample& s, LoopResult& r) {
+  if (s.z.allFinite() && s.z.cwiseAbs().maxCoeff() <= kDivergenceBound) return false;
+  r.ok = false;
+  r.diverged = true;
+  r.reason = "diverged: |z| exceeded 1e6 at t = " + std::to_string(s.t);
+  return true;
+}
+
 bool stop_requested(const LoopOutputs& out, double t, LoopResult& r) {
   if (!out.stop || out.stop->load(std::memory_order_relaxed) == 0) return false;
   r.ok = false;
@@ -343,12 +353,7 @@ LoopResult run_closed_form(const SimSetup& sc, const Game& game, const Controlle
       if (cur + 1 < segs.size() && segs[cur + 1].step == k) enter(cur + 1, v);
     }
     fill(static_cast<double>(j) * out_dt, v, segs[cur]);
-    if (!s.z.allFinite() || s.z.cwiseAbs().maxCoeff() > kDivergenceBound) {
-      result.ok = false;
-      result.diverged = true;
-      result.reason = "diverged: |z| exceeded 1e6 at t = " + std::to_string(s.t);
-      break;
-    }
+    if (diverged_at(s, result)) break;
     positions.append(s.z.data());
     if (out.monitor) out.monitor->row(s);
     if (out.on_output) out.on_output(s);
