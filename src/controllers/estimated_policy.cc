@@ -31,7 +31,7 @@ Mat pinv_sym(const Mat& S) {
 
 EstimatedPolicy::EstimatedPolicy(const Game& truth, ControllerType type, double alpha,
                                  const HumanModelSpec& spec, double dt, HumanWeightsFit fit)
-    : type_(type), alpha_(alpha), dt_(dt), min_change_(spec.min_change), fit_(std::move(fit)) {
+    : type_(type), alpha_(alpha), min_change_(spec.min_change), fit_(std::move(fit)) {
   const int n = truth.dof(), ns = truth.n_state();
   truth_ = solve_controller(truth, type, alpha);
   if (!truth_.ok())

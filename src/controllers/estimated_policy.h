@@ -66,7 +66,7 @@ class EstimatedPolicy : public RobotPolicy {
   bool resolve(const Mat& K_h, const Vec& s_h);  // true when the gains were replaced
 
   ControllerType type_;
-  double alpha_, dt_, min_change_;
+  double alpha_, min_change_;
   long period_steps_;
   Mat solved_K_;  // the estimate of the last successful re-solve
   Vec solved_s_;
