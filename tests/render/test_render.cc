@@ -300,6 +300,52 @@ TEST(VideoRecorder, HumanMarkerFollowsTheTargetInForce) {
   fs::remove_all(out.parent_path());
 }
 
+// Mean column and count of the estimate marker's orange (1.0, 0.62, 0.10), outside the chart.
+std::pair<double, int> orange_marker_columns(const RgbImage& img) {
+  double cols = 0;
+  int count = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      if (in_chart(img, x, y)) continue;
+      const uint8_t* p = img.px(x, y);
+      if (p[0] > 180 && p[1] > 110 && p[1] < 190 && p[2] < 100) cols += x, ++count;
+    }
+  return {count ? cols / count : -1, count};
+}
+
+TEST(VideoRecorder, EstimateMarkerIsDrawnAtTheRobotsEstimateOnlyWhenThereIsOne) {
+  // Three frames: no estimate (no orange), the estimate at x = 0.4, then at x = -0.5 (the
+  // marker moves left; both away from the references' markers). The cart stands still, so there is
+  // no end-effector trace either.
+  const fs::path out = temp_dir() / "estimate_marker.mp4";
+  Scenario sc = cart_scenario();
+  sc.sim.duration = 1.5;
+  VideoSpec spec = small_spec();
+  spec.width = 480;  // the marker is a 2.2 cm sphere: a few pixels at the small size
+  spec.height = 360;
+  spec.fps = 2;
+  {
+    VideoRecorder rec(spec, sc, out, {}, RecorderOptions{{}, 0});
+    const std::vector<double> times = VideoRecorder::frame_times(sc.sim.duration, spec.fps);
+    ASSERT_EQ(times.size(), 3u);
+    for (size_t k = 0; k < times.size(); ++k) {
+      Sample s = cart_sample(times[k], 0.0, 0.0);
+      if (k > 0) s.refh_est = (Vec(2) << (k == 1 ? 0.4 : -0.5), 0.0).finished();
+      rec.add_frame(s);
+    }
+    rec.finish();
+  }
+  const DecodedVideo v = decode_file(out);
+  ASSERT_EQ(v.frames.size(), 3u);
+  EXPECT_LT(orange_marker_columns(v.frames[0]).second, 5) << "orange without an estimate";
+  const auto [col1, n1] = orange_marker_columns(v.frames[1]);
+  const auto [col2, n2] = orange_marker_columns(v.frames[2]);
+  ASSERT_GT(n1, 15) << "no estimate marker";
+  ASSERT_GT(n2, 15) << "no estimate marker";
+  EXPECT_GT(col1 - col2, 40.0) << col1 << " " << col2;  // +x is to the right of the picture
+  fs::remove_all(out.parent_path());
+}
+
 // Pixels of `img` within `tol` per channel of colour c, inside (or outside) the strip chart.
 int pixels_near(const RgbImage& img, Rgb c, int tol, bool inside_chart) {
   int n = 0;
