@@ -37,11 +37,16 @@ Mat sampled_loop_matrix(const SampledLoop& L, double gain_scale);
 // same eigenvalues; a 6-DOF diagonal task with a delay is six small problems).
 double sampled_spectral_radius(const SampledLoop& L, double gain_scale);
 
-// The smallest s >= 0 at which the sampled loop's spectral radius reaches 1, searched upward
-// from s = 0 on a grid (factors of 2 from 1e-3 to 1e6) and refined by bisection to 1e-10
-// relative: the largest human.gain_scale the loop stays stable for. 0 when the loop is unstable
-// without the human; nullopt when it stays stable up to 1e6.
+// The smallest s >= 0 at which the sampled loop's spectral radius reaches 1: the largest
+// human.gain_scale the loop stays stable for. 0 when the loop is unstable without the human;
+// nullopt when it stays stable up to 1e6. A 1-DOF group (every diagonal task) is solved on the
+// unit circle: the first s at which 1 + s g(e^{j th}) = 0 for the loop function g of the
+// delayed, filtered human (a scan of th with bisection to the last bit; no eigenvalues); a
+// coupled group by the dense search below.
 std::optional<double> max_gain_scale_sampled(const SampledLoop& L);
+// The same by eigenvalues of the stacked matrix: a grid from s = 1e-3 by factors of 2 up to
+// 1e6, refined by bisection to 1e-10 relative (the reference the fast path is checked against).
+std::optional<double> max_gain_scale_sampled_dense(const SampledLoop& L);
 
 // The ideal continuous loop z' = (A - B (s K_h + K_r)) z: its eigenvalues at scale s, and the
 // smallest s >= 0 at which an eigenvalue reaches Re >= 0 (the same search); nullopt = none.
@@ -60,6 +65,10 @@ struct PositiveRealResult {
 };
 PositiveRealResult positive_real_check(const Mat& A, const Mat& B, const Mat& K_r, double w_lo,
                                        double w_hi);
+// The same on the whole n x n G(jw) at every frequency (positive_real_check splits G into the
+// DOF groups that do not couple, as the stability analysis does; the reference for tests).
+PositiveRealResult positive_real_check_dense(const Mat& A, const Mat& B, const Mat& K_r,
+                                             double w_lo, double w_hi);
 // The smallest eigenvalue of the Hermitian part of G(jw).
 double hermitian_part_min(const Mat& A, const Mat& B, const Mat& K_r, double omega);
 
