@@ -195,8 +195,15 @@ int cmd_stability(const std::string& file, const std::vector<std::string>& sets,
       continue;
     }
     if (sc.has_sweep) std::printf("[%s]\n", p.folder.c_str());
-    for (const auto& [key, value] : r.items())
-      std::printf("%s: %s\n", key.c_str(), value.dump().c_str());
+    for (const auto& [key, value] : r.items()) {
+      if (!value.is_object()) {
+        std::printf("%s: %s\n", key.c_str(), value.dump().c_str());
+        continue;
+      }
+      std::printf("%s:\n", key.c_str());  // positive_real: one indented line per field
+      for (const auto& [sub, v] : value.items())
+        std::printf("  %s: %s\n", sub.c_str(), v.dump().c_str());
+    }
   }
   if (as_json) std::cout << all.dump(2) << "\n";
   return 0;
