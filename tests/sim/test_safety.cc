@@ -8,6 +8,7 @@
 #include <cmath>
 #include <complex>
 #include <memory>
+#include <random>
 #include <string>
 
 #include <Eigen/Eigenvalues>
@@ -194,6 +195,125 @@ TEST(Stability, SpectralRadiusMatchesHandBuiltStateDelayLoop) {
       }
 }
 
+// A random 1-DOF loop: mass-damper-spring, a stabilising robot PD, a human PD (its damping may
+// be negative), a 1 or 2 ms step; lag and sensor filter by variant.
+SampledLoop random_loop(std::mt19937& rng, int d, int variant) {
+  std::uniform_real_distribution<double> U(0, 1);
+  const double m = 0.5 + 20 * U(rng), damp = 50 * U(rng), k = U(rng) < 0.5 ? 0 : 100 * U(rng);
+  SampledLoop L;
+  L.A = (Mat(2, 2) << 0, 1, -k / m, -damp / m).finished();
+  L.B = (Mat(2, 1) << 0, 1 / m).finished();
+  L.K_r = (Mat(1, 2) << 500 * U(rng), 100 * U(rng)).finished();
+  L.K_h = (Mat(1, 2) << 1 + 100 * U(rng), -5 + 35 * U(rng)).finished();
+  L.dt = U(rng) < 0.5 ? 1e-3 : 2e-3;
+  L.delay_steps = d;
+  if (variant == 1) L.lag_pole = std::exp(-L.dt / (0.005 + 0.05 * U(rng)));
+  if (variant == 2) {
+    L.sensor_lag = true;
+    L.sensor_gain = U(rng) < 0.3 ? 1.0 : -std::expm1(-L.dt / (0.001 + 0.01 * U(rng)));
+  }
+  return L;
+}
+
+// The spectral radius of the stacked matrix by long-double eigenvalues.
+long double radius_ld(const SampledLoop& L, double s) {
+  using LD = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+  Eigen::EigenSolver<LD> es(LD(sampled_loop_matrix(L, s).cast<long double>()), false);
+  return es.eigenvalues().cwiseAbs().maxCoeff();
+}
+
+// The fast max_gain_scale (the first zero of 1 + s g on the unit circle) against the dense
+// search (double eigenvalues of the whole stacked matrix, bisection) over random loops, and
+// against long-double eigenvalues of the stacked matrix 1e-8 either side of it.
+TEST(Stability, FastMaxGainScaleMatchesDenseEigenvalues) {
+  std::mt19937 rng(16);
+  int checked = 0, bounded = 0;
+  for (int d : {0, 1, 5, 50})
+    for (int variant = 0; variant < 3; ++variant)
+      for (int rep = 0; rep < 12; ++rep) {
+        const SampledLoop L = random_loop(rng, d, variant);
+        const auto fast = max_gain_scale_sampled(L), dense = max_gain_scale_sampled_dense(L);
+        const std::string what = "d=" + std::to_string(d) + " v=" + std::to_string(variant) +
+                                 " rep=" + std::to_string(rep);
+        ASSERT_EQ(fast.has_value(), dense.has_value()) << what;
+        ++checked;
+        if (!fast) continue;
+        // Double-precision eigenvalues of these non-normal matrices (clusters near z = 1) carry
+        // errors up to ~1e-8 in the radius near the boundary, so the dense search lands within
+        // ~3e-6 of the crossing (the long-double check below is the tight one).
+        EXPECT_NEAR(*fast, *dense, 1e-5 * *dense) << what;
+        if (*fast == 0) continue;
+        ++bounded;
+        // In long double the stacked matrix is stable 1e-8 below the fast value, unstable above.
+        EXPECT_LT(radius_ld(L, *fast * (1 - 1e-8)), 1.0L) << what;
+        EXPECT_GT(radius_ld(L, *fast * (1 + 1e-8)), 1.0L) << what;
+      }
+  EXPECT_EQ(checked, 144);
+  EXPECT_GT(bounded, 100);  // most random loops have a finite boundary
+}
+
+// A 6-DOF diagonal task is six 1-DOF loops (two distinct), a coupled 2-DOF one goes the dense
+// way: both equal the dense search on the whole loop.
+TEST(Stability, FastMaxGainScaleOnGroups) {
+  std::mt19937 rng(7);
+  for (int d : {0, 5, 50}) {
+    const SampledLoop a = random_loop(rng, d, 2);
+    SampledLoop b = random_loop(rng, d, 2);
+    b.dt = a.dt;
+    b.sensor_gain = a.sensor_gain;
+    SampledLoop L = a;
+    const int n = 6;
+    L.A = Mat::Zero(2 * n, 2 * n);
+    L.B = Mat::Zero(2 * n, n);
+    L.K_h = Mat::Zero(n, 2 * n);
+    L.K_r = Mat::Zero(n, 2 * n);
+    for (int i = 0; i < n; ++i) {
+      const SampledLoop& q = i < 3 ? a : b;
+      for (int r : {0, 1}) {
+        for (int c : {0, 1}) L.A(r * n + i, c * n + i) = q.A(r, c);
+        L.B(r * n + i, i) = q.B(r, 0);
+        L.K_h(i, r * n + i) = q.K_h(0, r);
+        L.K_r(i, r * n + i) = q.K_r(0, r);
+      }
+    }
+    const auto fast = max_gain_scale_sampled(L), dense = max_gain_scale_sampled_dense(L);
+    ASSERT_TRUE(fast && dense) << d;
+    EXPECT_NEAR(*fast, *dense, 1e-5 * *dense) << d;
+    EXPECT_LT(radius_ld(L, *fast * (1 - 1e-8)), 1.0L) << d;
+    EXPECT_GT(radius_ld(L, *fast * (1 + 1e-8)), 1.0L) << d;
+    // Coupled: a position coupling between DOF 1 and 2.
+    L.A(n + 0, 1) = 0.3 * L.A(n + 0, 0) - 1.0;
+    L.A(n + 1, 0) = 0.3 * L.A(n + 1, 1) - 1.0;
+    const auto fc = max_gain_scale_sampled(L), dc = max_gain_scale_sampled_dense(L);
+    ASSERT_EQ(fc.has_value(), dc.has_value()) << d;
+    if (fc) {
+      EXPECT_NEAR(*fc, *dc, 1e-5 * *dc) << d;  // the dense search per group and on the whole
+    }
+  }
+}
+
+// The positive-real check on the DOF groups equals the one on the whole G(jw).
+TEST(PositiveReal, GroupsEqualTheWholeTransferMatrix) {
+  std::mt19937 rng(3);
+  for (int rep = 0; rep < 5; ++rep) {
+    const SampledLoop a = random_loop(rng, 0, 0), b = random_loop(rng, 0, 0);
+    Mat A = Mat::Zero(4, 4), B = Mat::Zero(4, 2), Kr = Mat::Zero(2, 4);
+    for (int i = 0; i < 2; ++i) {
+      const SampledLoop& q = i == 0 ? a : b;
+      for (int r : {0, 1}) {
+        for (int c : {0, 1}) A(r * 2 + i, c * 2 + i) = q.A(r, c);
+        B(r * 2 + i, i) = q.B(r, 0);
+        Kr(i, r * 2 + i) = q.K_r(0, r);
+      }
+    }
+    const PositiveRealResult f = positive_real_check(A, B, Kr, 1e-3, 3e3),
+                             g = positive_real_check_dense(A, B, Kr, 1e-3, 3e3);
+    EXPECT_NEAR(f.min_re, g.min_re, 1e-12 * (1 + std::abs(g.min_re))) << rep;
+    EXPECT_NEAR(f.omega, g.omega, 1e-6 * g.omega) << rep;
+    EXPECT_EQ(f.passive(), g.passive());
+  }
+}
+
 TEST(Stability, WorkedExampleOfMathMd) {
   // Paper plant, LQR for both (alpha 0.5), dt 1 ms, 50 ms delay: the boundary is s ~ 30.0.
   const Scenario sc = load({"controller.type=lqr", "human.delay=0.05"});
@@ -314,6 +434,48 @@ TEST(Tank, StaysAboveMinAndBoundsTheRobotsInjection) {
   const auto& P = r.col("P_r");
   for (double p : P) inflow = std::max(inflow, -p * 1e-3);
   for (double x : T) ASSERT_LE(x, 1 + inflow + 1e-12);
+}
+
+// The largest s of the stable interval that contains s = 1 (a free mass without the robot's
+// spring is marginal at s = 0): doubling, then bisection on the spectral radius.
+double stable_up_to(const SampledLoop& L) {
+  EXPECT_LT(sampled_spectral_radius(L, 1.0), 1.0);
+  double lo = 1, hi = 2;
+  while (sampled_spectral_radius(L, hi) < 1) lo = hi, hi *= 2;
+  while (hi - lo > 1e-9 * hi) {
+    const double mid = 0.5 * (lo + hi);
+    (sampled_spectral_radius(L, mid) < 1 ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+// Why the tank cannot bound the stiffening run (docs/safety.md): the robot side is passive at
+// the human port and the robot's effort raises the boundary. Removing it entirely (K_r = 0,
+// the most a tank could hold back) or keeping only its damper lowers the gain scale the loop
+// survives, so no gain scale is unstable only because of the robot's effort.
+TEST(Tank, TheRobotsEffortRaisesTheBoundary) {
+  for (const char* type : {"cgt", "lqr", "ncgt"}) {
+    const Scenario sc = load({std::string("controller.type=") + type, "human.delay=0.05"});
+    const Game g = scenario_game(sc);
+    const ControllerGains robot = solve_scenario_gains(sc, g);
+    const Human human(sc.human, g, robot, sc.sim.dt);
+    SampledLoop L = scenario_sampled_loop(sc, robot.K_r, human);
+    const double with = max_gain_scale_sampled(L).value();
+    EXPECT_NEAR(stable_up_to(L), with, 1e-6 * with) << type;
+    EXPECT_TRUE(positive_real_check(L.A, L.B, L.K_r, 1e-3, 3e3).passive()) << type;
+    EXPECT_GT(robot.K_r(0, 0), 0) << type;  // a spring and a damper
+    EXPECT_GT(robot.K_r(0, 1), 0) << type;
+    SampledLoop damper = L;
+    damper.K_r(0, 0) = 0;
+    L.K_r.setZero();
+    const double without = stable_up_to(L), damper_only = stable_up_to(damper);
+    EXPECT_LT(without, with) << type;
+    EXPECT_LT(without, damper_only) << type;
+    std::printf(
+        "%s: stable up to s = %.4f with the robot, %.4f damper only, %.4f without "
+        "(K_r %g %g)\n",
+        type, with, damper_only, without, robot.K_r(0, 0), robot.K_r(0, 1));
+  }
 }
 
 TEST(PositiveReal, MatchesADenseSweepOfTheClosedForm) {
