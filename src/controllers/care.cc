@@ -26,6 +26,22 @@ void symmetrize(Mat& P) {
 
 bool symmetric(const Mat& M) { return (M - M.transpose()).norm() <= kSymmetryTol * M.norm(); }
 
+bool llt_ok(const Mat& R) {
+  return Eigen::LLT<Mat>(0.5 * (R + R.transpose())).info() == Eigen::Success;
+}
+
+// Sufficient for validate's test (smallest eigenvalue >= -kSymmetryTol max |eigenvalue|) at a
+// fraction of an eigensolver's cost: a Cholesky factor of Qs + s I with s = kSymmetryTol times a
+// lower bound of max |eigenvalue| (the largest |diagonal entry|, ||Qs||_F / sqrt(n)) exists only
+// when no eigenvalue is below -s. When it fails, the eigenvalues decide.
+bool psd_by_cholesky(const Mat& Qs) {
+  const double lower =
+      std::max(Qs.diagonal().cwiseAbs().maxCoeff(), Qs.norm() / std::sqrt(double(Qs.rows())));
+  Mat S = Qs;
+  S.diagonal().array() += kSymmetryTol * lower;
+  return lower > 0 && Eigen::LLT<Mat>(S).info() == Eigen::Success;
+}
+
 // An empty string when the inputs are acceptable, else what is wrong, naming the matrix.
 std::string validate(const Mat& A, const Mat& B, const Mat& Q, const Mat& R) {
   const auto n = A.rows();
@@ -45,13 +61,13 @@ std::string validate(const Mat& A, const Mat& B, const Mat& Q, const Mat& R) {
   if (!symmetric(Q)) return "Q must be symmetric";
   if (!symmetric(R)) return "R must be symmetric";
   const Mat Qs = 0.5 * (Q + Q.transpose());
+  if (psd_by_cholesky(Qs)) return llt_ok(R) ? std::string() : "R must be positive definite";
   const Eigen::SelfAdjointEigenSolver<Mat> eq(Qs, Eigen::EigenvaluesOnly);
   const double qmax = eq.eigenvalues().cwiseAbs().maxCoeff();
   if (eq.eigenvalues().minCoeff() < -kSymmetryTol * qmax)
     return "Q must be positive semi-definite (smallest eigenvalue " +
            fmt_short(eq.eigenvalues().minCoeff()) + ")";
-  const Eigen::LLT<Mat> llt(0.5 * (R + R.transpose()));
-  if (llt.info() != Eigen::Success) return "R must be positive definite";
+  if (!llt_ok(R)) return "R must be positive definite";
   return {};
 }
 
@@ -65,8 +81,15 @@ bool certainly_hurwitz(const Mat& M) {
   const double c = M.cwiseAbs().colwise().sum().maxCoeff();
   if (!(c > 0)) return false;
   const Mat I = Mat::Identity(n, n);
-  const Eigen::PartialPivLU<Mat> lu(M - c * I);
-  Mat C = lu.solve(M + c * I);
+  Mat C;
+  if (small_kernels_apply(n)) {
+    C = M + c * I;
+    Mat Mc = M - c * I;
+    if (!small_solve_in_place(Mc, C)) return false;
+  } else {
+    const Eigen::PartialPivLU<Mat> lu(M - c * I);
+    C = lu.solve(M + c * I);
+  }
   Mat C2;
   for (int k = 0; k < 8; ++k) {
     if (C.cwiseAbs().colwise().sum().maxCoeff() < 0.5) return true;
@@ -269,6 +292,63 @@ Vec symplectic_balance(const CareProblem& pb) {
   return d;
 }
 
+enum class Doubling { converged, ill_conditioned, no_convergence };
+
+// The doubling below on the AVX2/FMA kernels (small_kernels_apply): each step's solve with
+// I + G_k H_k is one Gauss-Jordan pass over [I + G_k H_k | E_k G_k] instead of an LU, an
+// inverse and a product, and nothing is allocated inside the loop. Same iteration, same stopping
+// rule; rounding differs in the last bits.
+Doubling doubling_kernel(const Mat& A, const Mat& G, const Mat& Q, double gamma, Mat& Hk) {
+  const auto n = A.rows();
+  Mat Ag = A;
+  Ag.diagonal().array() -= gamma;
+  Mat X(n, 2 * n);  // [A_g^-1, A_g^-1 G]
+  X.leftCols(n).setIdentity();
+  X.rightCols(n) = G;
+  Mat M = Ag;
+  if (!small_solve_in_place(M, X)) return Doubling::ill_conditioned;
+  Mat W;
+  small_product(Q, X.rightCols(n), W);
+  W += Ag.transpose();  // A_g' + Q A_g^-1 G
+  const double w1 = W.cwiseAbs().colwise().sum().maxCoeff();
+  Mat Wi = Mat::Identity(n, n);
+  if (!small_solve_in_place(W, Wi)) return Doubling::ill_conditioned;
+  // The exact 1-norm reciprocal condition number (Eigen's rcond estimates the same).
+  if (!(1.0 / (w1 * Wi.cwiseAbs().colwise().sum().maxCoeff()) > 1e3 * kEps))
+    return Doubling::ill_conditioned;
+  Mat E = 2 * gamma * Wi.transpose();
+  E.diagonal().array() += 1.0;
+  Mat Gk, QA;
+  small_product(X.rightCols(n), Wi, Gk);
+  Gk *= 2 * gamma;  // G_0 = 2 gamma A_g^-1 G W^-1
+  small_product(Q, X.leftCols(n), QA);
+  small_product(Wi, QA, Hk);
+  Hk *= 2 * gamma;  // H_0 = 2 gamma W^-1 Q A_g^-1
+  constexpr int kMaxDoublings = 60;
+  Mat S(n, 2 * n), Et(n, n), EtH(n, n), dH(n, n), Y(n, n), dG(n, n), E_next(n, n);
+  for (int k = 0; k < kMaxDoublings; ++k) {
+    small_product(Gk, Hk, M);
+    M.diagonal().array() += 1.0;  // I + G_k H_k
+    S.leftCols(n) = E;
+    S.rightCols(n) = Gk;
+    if (!small_solve_in_place(M, S)) return Doubling::no_convergence;  // (I + G H)^-1 [E, G]
+    Et = E.transpose();
+    small_product(Et, Hk, EtH);
+    small_product(EtH, S.leftCols(n), dH);  // E' H (I + G H)^-1 E
+    small_product(E, S.rightCols(n), Y);
+    small_product(Y, Et, dG);  // E (I + G H)^-1 G E'
+    small_product(E, S.leftCols(n), E_next);
+    Gk += dG;
+    Hk += dH;
+    E.swap(E_next);
+    const double hn = Hk.norm();
+    if (!std::isfinite(hn)) return Doubling::no_convergence;
+    const double e1 = E.cwiseAbs().colwise().sum().maxCoeff();
+    if (dH.norm() <= 1e-15 * hn || e1 * e1 <= 1e-17) return Doubling::converged;
+  }
+  return Doubling::no_convergence;
+}
+
 // Structure-preserving doubling (Chu, Fan, Lin 2005): the Cayley transform with shift gamma
 // maps the Hamiltonian's stable eigenvalues into the unit disc; doubling squares them each step,
 // so H_k -> P quadratically with only n x n products and one n x n LU per step (no 2n x 2n
@@ -286,6 +366,23 @@ CareResult sda(const CareProblem& pb, const CareOptions& opt) {
   double gamma = std::max(1.25 * a1, std::sqrt(G.norm() * Q.norm()));
   if (!(gamma > 0)) gamma = 1.0;
   const std::string method = "sda";
+  if (small_kernels_apply(n)) {
+    Mat Hk;
+    switch (doubling_kernel(A, G, Q, gamma, Hk)) {
+      case Doubling::ill_conditioned:
+        return failed(method, SolveStatus::no_convergence, "ill-conditioned initial pencil");
+      case Doubling::no_convergence:
+        return failed(method, SolveStatus::no_convergence,
+                      "doubling did not converge (eigenvalues close to the imaginary axis?)");
+      case Doubling::converged:
+        break;
+    }
+    CareResult r;
+    r.method = method;
+    r.P = di.asDiagonal() * Hk * di.asDiagonal();
+    refine_and_finish(pb, r, opt);
+    return r;
+  }
   const Mat Agi = (A - gamma * I).partialPivLu().inverse();  // A_g^-1
   const Mat Agi_G = Agi * G;
   const Mat W = (A - gamma * I).transpose() + Q * Agi_G;  // A_g' + Q A_g^-1 G

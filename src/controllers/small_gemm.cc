@@ -1,6 +1,7 @@
 #include "controllers/small_gemm.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -70,6 +71,45 @@ __attribute__((target("avx2,fma"))) void product_avx2(long m, long n, long k, co
       break;
   }
 }
+
+// Columns c of [M | X] (n rows, column-major) get c -= a c_k / pivot, then c_k = c_k / pivot:
+// one elimination step of Gauss-Jordan, a[k] set to zero so the pivot row is only rescaled.
+__attribute__((target("avx2,fma"))) inline void eliminate_column(long n, const double* a, long k,
+                                                                 double inv, double* c) {
+  const double s = c[k] * inv;
+  const __m256d sv = _mm256_set1_pd(s);
+  long i = 0;
+  for (; i + 4 <= n; i += 4)
+    _mm256_storeu_pd(c + i, _mm256_fnmadd_pd(_mm256_loadu_pd(a + i), sv, _mm256_loadu_pd(c + i)));
+  if (i < n) {
+    const __m256i m = lanes(n - i);
+    const __m256d ci = _mm256_maskload_pd(c + i, m);
+    _mm256_maskstore_pd(c + i, m, _mm256_fnmadd_pd(_mm256_maskload_pd(a + i, m), sv, ci));
+  }
+  c[k] = s;
+}
+
+__attribute__((target("avx2,fma"))) bool gauss_jordan_avx2(long n, double* M, long ldm, long nx,
+                                                           double* X, long ldx) {
+  double a[kMaxKernelSize];
+  for (long k = 0; k < n; ++k) {
+    long p = k;
+    for (long i = k + 1; i < n; ++i)
+      if (std::abs(M[i + k * ldm]) > std::abs(M[p + k * ldm])) p = i;
+    const double piv = M[p + k * ldm];
+    if (!(piv != 0) || !std::isfinite(piv)) return false;
+    if (p != k) {
+      for (long j = k; j < n; ++j) std::swap(M[k + j * ldm], M[p + j * ldm]);
+      for (long j = 0; j < nx; ++j) std::swap(X[k + j * ldx], X[p + j * ldx]);
+    }
+    for (long i = 0; i < n; ++i) a[i] = M[i + k * ldm];
+    a[k] = 0;
+    const double inv = 1.0 / piv;
+    for (long j = k + 1; j < n; ++j) eliminate_column(n, a, k, inv, M + j * ldm);
+    for (long j = 0; j < nx; ++j) eliminate_column(n, a, k, inv, X + j * ldx);
+  }
+  return true;
+}
 #endif
 
 bool detect_avx2() {
@@ -101,6 +141,22 @@ void small_product(const Eigen::Ref<const Mat>& A, const Eigen::Ref<const Mat>& 
   }
 #endif
   C.noalias() = A * B;
+}
+
+bool small_kernels_apply(Eigen::Index n) {
+  return small_product_uses_avx2() && n >= 4 && n <= kMaxKernelSize;
+}
+
+bool small_solve_in_place(Eigen::Ref<Mat> M, Eigen::Ref<Mat> X) {
+#ifdef PHRISIM_AVX2_KERNEL
+  if (small_kernels_apply(M.rows()) && M.cols() == M.rows() && X.rows() == M.rows())
+    return gauss_jordan_avx2(M.rows(), M.data(), M.outerStride(), X.cols(), X.data(),
+                             X.outerStride());
+#endif
+  const Eigen::PartialPivLU<Mat> lu(M);
+  if (!(std::abs(lu.determinant()) > 0)) return false;
+  X = lu.solve(Mat(X));
+  return X.allFinite();
 }
 
 }  // namespace phrisim

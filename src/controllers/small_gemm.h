@@ -17,4 +17,14 @@ void small_product(const Eigen::Ref<const Mat>& A, const Eigen::Ref<const Mat>& 
 // PHRISIM_NO_AVX2=1 in the environment turns it off (for comparisons and benchmarks).
 bool small_product_uses_avx2();
 
+// True when the AVX2/FMA kernels (small_product, small_solve_in_place) are used for n x n
+// matrices: the CPU has them, they are not turned off, and 4 <= n <= 64. Callers that want
+// results bit-identical to the portable path keep their Eigen code otherwise.
+bool small_kernels_apply(Eigen::Index n);
+
+// X := M^-1 X by Gauss-Jordan elimination with partial pivoting (one pass over [M | X], no
+// separate LU and inverse), M destroyed. False on an exactly zero or non-finite pivot. Without
+// the kernel: Eigen's partial-pivoting LU.
+bool small_solve_in_place(Eigen::Ref<Mat> M, Eigen::Ref<Mat> X);
+
 }  // namespace phrisim
