@@ -5,6 +5,7 @@ Usage: /usr/bin/python3 scipy_care.py [care_problems.txt]
 Residual: ||A'P + PA - PGP + Q||_F / (||A'P|| + ||PA|| + ||PGP|| + ||Q||), G = B R^-1 B' (care.h).
 """
 import sys
+import time
 import timeit
 
 import numpy as np
@@ -41,9 +42,12 @@ def main():
         f = lambda: sl.solve_continuous_are(A, B, Q, R)
         reps = 200
         best = min(timeit.repeat(f, number=reps, repeat=5)) / reps
+        # CPU time too: on a loaded machine wall time includes waiting for a core, and the
+        # Google Benchmark side reports both.
+        cpu = min(timeit.repeat(f, number=reps, repeat=5, timer=time.process_time)) / reps
         P = f()
-        print(f"{name}: scipy solve_continuous_are {best * 1e6:.1f} us, "
-              f"residual {residual(A, B, Q, R, P):.3e}")
+        print(f"{name}: scipy solve_continuous_are {best * 1e6:.1f} us wall, "
+              f"{cpu * 1e6:.1f} us CPU, residual {residual(A, B, Q, R, P):.3e}")
 
 
 if __name__ == "__main__":

@@ -86,6 +86,52 @@ TEST(Care, SlicotSchurAndDoublingAgreeWithoutRefinement) {
   }
 }
 
+// The doubling on the AVX2/FMA kernels (small_kernels_apply(12)) against the ordered real Schur
+// method (LAPACK dgees with the stable eigenvalues selected, no doubling code) and SLICOT's
+// generalized-Schur SB02OD, over many random 12-state systems of varied
+// shape: unstable A, rank-deficient Q, 2-12 inputs, R spread over decades. Each keeps its Newton
+// polish (the automatic path's; the three starting points are independent): on the hardest of
+// these the doubling alone stops at a residual of 1e-8..1e-6 on either kernel (portable or
+// AVX2), the Schur form at 1e-10.
+TEST(Care, DoublingMatchesSchurReferenceOn200Random12StateSystems) {
+  std::mt19937 rng(150015);
+  int solved = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    // At least two inputs: one input on a random 12-state A is nearly uncontrollable (P with
+    // condition 1e8+, where even the Schur method misses the 1e-10 residual).
+    const int n = 12, m = 2 + trial % 11, q = 1 + (trial * 7) % 12;
+    // A fast unstable A (scaled by 3) only with 3+ inputs: with one input that makes P so
+    // ill-conditioned that the two Schur references disagree beyond 1e-9 themselves.
+    const Mat A = random_matrix(rng, n, n) * (trial % 3 == 0 && m > 2 ? 3.0 : 1.0);
+    const Mat B = random_matrix(rng, n, m);
+    const Mat C = random_matrix(rng, q, n);
+    // Rank-deficient Q only with 2+ inputs and rank 3+ (a rank-1 Q with one input likewise).
+    const bool singular_q = trial % 2 == 0 && m > 1 && q > 2;
+    const Mat Q = C.transpose() * C + (singular_q ? 0.0 : 0.01) * Mat::Identity(n, n);
+    const Mat R = random_spd(rng, m, 0.1) * std::pow(10.0, trial % 5 - 2);
+    CareOptions sda, schur, slicot;
+    sda.method = CareMethod::sda;
+    schur.method = CareMethod::schur_newton;
+    slicot.method = CareMethod::slicot;
+    const CareResult a = solve_care(A, B, Q, R, sda);
+    const CareResult b = solve_care(A, B, Q, R, schur);
+    const CareResult c = solve_care(A, B, Q, R, slicot);
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    ASSERT_TRUE(b.ok()) << b.message;
+    ASSERT_TRUE(c.ok()) << c.message;
+    ASSERT_LE((b.P - c.P).norm(), 1e-9 * c.P.norm());  // the references agree
+    ASSERT_TRUE(a.ok()) << a.message;
+    EXPECT_EQ(a.method.substr(0, 3), "sda");
+    // The same bounds hold for the portable path (PHRISIM_NO_AVX2=1); a wrong kernel is off by
+    // O(1). 1e-8: a few of these P have condition numbers of 1e7.
+    EXPECT_LE((a.P - b.P).norm(), 1e-8 * b.P.norm());
+    EXPECT_LE(independent_residual(A, B, Q, R, a.P), 1e-10);
+    EXPECT_LT(max_real_eig(A - B * a.K), 0.0);
+    ++solved;
+  }
+  EXPECT_EQ(solved, 200);
+}
+
 // Damped double integrator m a + d v = u: A = [[0,1],[0,-c]], B = [0; b] with c = d/m, b = 1/m.
 // With P = [[p1,p2],[p2,p3]] the ARE's entries give
 //   (1,1): q1 - (b^2/r) p2^2 = 0                      -> p2 = sqrt(q1 r) / b

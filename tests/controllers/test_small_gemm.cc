@@ -49,6 +49,30 @@ TEST(SmallProduct, ReadsStridedBlocksAndTransposes) {
   EXPECT_LE((C - ref).cwiseAbs().maxCoeff(), 1e-13);
 }
 
+// small_solve_in_place against Eigen's LU solve (a second implementation) on every register
+// blocking of the Gauss-Jordan kernel (1-4 vectors of rows, and beyond 16 rows), with a row
+// permutation forced (zero leading pivot) and on a singular matrix.
+TEST(SmallSolve, EqualsLuSolveAndRejectsSingular) {
+  std::mt19937 rng(9);
+  for (int n : {1, 2, 3, 4, 5, 7, 8, 9, 12, 13, 16, 17, 24, 64})
+    for (int nx : {1, 5, 24}) {
+      Mat M = random_matrix(n, n, rng) + 2.0 * Mat::Identity(n, n);
+      if (n > 1) M(0, 0) = 0;  // the first pivot must come from another row
+      const Mat X = random_matrix(n, nx, rng);
+      const Mat ref = M.partialPivLu().solve(X);
+      Mat Mw = M, Xw = X;
+      ASSERT_TRUE(small_solve_in_place(Mw, Xw)) << n;
+      const double cond = M.norm() * M.inverse().norm();
+      EXPECT_LE((Xw - ref).norm(), 1e-14 * cond * (1 + ref.norm())) << n << " x " << nx;
+      EXPECT_LE((M * Xw - X).norm(), 1e-13 * M.norm() * Xw.norm() + 1e-14) << n;
+    }
+  Mat S = random_matrix(12, 12, rng);
+  S.col(5) = S.col(2);  // exactly singular: elimination meets an exactly zero pivot
+  S.col(5).setZero();
+  Mat X = random_matrix(12, 3, rng);
+  EXPECT_FALSE(small_solve_in_place(S, X));
+}
+
 TEST(SmallProduct, ReportsItsKernel) {
   // Not a speed check: on an x86-64 CPU with AVX2 and FMA the wide kernel must be the one used
   // (else the CARE benchmark measures the portable path without saying so).
