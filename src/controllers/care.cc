@@ -396,14 +396,16 @@ CareResult sda(const CareProblem& pb, const CareOptions& opt) {
   constexpr int kMaxDoublings = 60;
   bool converged = false;
   // The products go through small_product (an AVX2/FMA kernel where the CPU has one); the
-  // buffers are reused across steps.
-  Mat EG(n, 2 * n), M, Mi_EG, Et, EtH, dH, MiG_Et, dG, E_next;
+  // buffers (the LU's too) are reused across steps: the same arithmetic, fewer allocations.
+  Mat EG(n, 2 * n), M, Mi(n, n), Mi_EG, Et, EtH, dH, MiG_Et, dG, E_next;
+  Eigen::PartialPivLU<Mat> M_lu(n);
   for (int k = 0; k < kMaxDoublings; ++k) {
     small_product(Gk, Hk, M);
     M.diagonal().array() += 1.0;  // I + G_k H_k
-    const Eigen::PartialPivLU<Mat> M_lu(M);
+    M_lu.compute(M);
     EG << E, Gk;
-    small_product(M_lu.inverse(), EG, Mi_EG);  // (I + G_k H_k)^-1 [E_k, G_k]
+    Mi = M_lu.inverse();
+    small_product(Mi, EG, Mi_EG);  // (I + G_k H_k)^-1 [E_k, G_k]
     const auto Mi_E = Mi_EG.leftCols(n);
     const auto Mi_G = Mi_EG.rightCols(n);
     Et = E.transpose();
