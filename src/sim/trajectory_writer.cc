@@ -1,7 +1,10 @@
 #include "sim/trajectory_writer.h"
 
+#include <algorithm>
+#include <bit>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 
 #include "common/error.h"
@@ -143,15 +146,40 @@ void TrajectoryWriter::writer_thread() {
       queue_.pop_front();
       cv_.notify_all();
     }
-    text.clear();
-    for (size_t i = 0; i < rows.size(); ++i) {
-      append_double(text, rows[i]);
-      text += (i + 1) % width_ == 0 ? '\n' : ',';
-    }
+    format_rows(rows, text);
     if (std::fwrite(text.data(), 1, text.size(), file_) != text.size()) {
       std::lock_guard lock(mu_);
       failed_ = true;
       write_errno_ = errno;
+    }
+  }
+}
+
+// Bit-equal doubles format alike, so a value repeating one of the few fields before it in its
+// row (f_meas = u_h and the ideal human's u_h_nominal = u_h on closed-form runs) is copied
+// from the text already made instead of formatted again: formatting is most of a closed-form
+// point's work.
+void TrajectoryWriter::format_rows(const std::vector<double>& rows, std::string& text) const {
+  constexpr size_t kLookBack = 8;
+  std::vector<size_t> start(width_ + 1);  // where each field of the row begins in `text`
+  text.clear();
+  for (size_t r = 0; r + width_ <= rows.size(); r += width_) {
+    const double* row = rows.data() + r;
+    for (size_t c = 0; c < width_; ++c) {
+      start[c] = text.size();
+      const auto bits = std::bit_cast<uint64_t>(row[c]);
+      size_t same = c;
+      for (size_t back = 1; back <= std::min(c, kLookBack) && same == c; ++back)
+        if (std::bit_cast<uint64_t>(row[c - back]) == bits) same = c - back;
+      if (same == c) {
+        append_double(text, row[c]);
+      } else {
+        char field[40];  // a copy first: appending may reallocate `text`
+        const size_t n = start[same + 1] - 1 - start[same];
+        text.copy(field, n, start[same]);
+        text.append(field, n);
+      }
+      text += c + 1 == width_ ? '\n' : ',';
     }
   }
 }

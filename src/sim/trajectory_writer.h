@@ -81,6 +81,7 @@ class TrajectoryWriter : public TrajectorySink {
   static constexpr size_t kMaxQueuedBlocks = 8;
   void hand_over_block();
   void writer_thread();
+  void format_rows(const std::vector<double>& rows, std::string& text) const;
   void stop_writer();
 
   std::filesystem::path path_;
