@@ -61,6 +61,24 @@ void set_shared_ref(Sample& s, const ControllerGains& g) {
     s.shared_ref.resize(0);
 }
 
+// A closed-form output sample at v = [z; 1]: the laws' products write into s's vectors through
+// the scratch `dz` (ControllerGains::u_h/u_r's operations, without a heap allocation per sample:
+// the samples are most of a closed-form run's work).
+void fill_sample(Sample& s, Vec& dz, double t, const Vec& v, const Mat& K_h, const Vec& s_h,
+                 const ControllerGains& robot, const Vec& ref_h) {
+  s.t = t;
+  s.z = v.head(dz.size());
+  dz = s.z - s_h;
+  s.u_h.noalias() = -K_h * dz;
+  dz = s.z - robot.s_h;
+  s.u_h_nominal.noalias() = -robot.K_h * dz;  // the ideal human's nominal: the robot game's u_h
+  dz = s.z - robot.s_r;
+  s.u_r.noalias() = -robot.K_r * dz;
+  s.f_meas = s.u_h;
+  s.ref_h = ref_h;
+  set_shared_ref(s, robot);
+}
+
 // The closed form's divergence check (the stepped loop's is the engine's): |z| beyond
 // kDivergenceBound or not finite ends the run `diverged` at s.t.
 bool diverged_at(const Sample& s, LoopResult& r) {
@@ -317,15 +335,9 @@ LoopResult run_closed_form(const SimSetup& sc, const Game& game, const Controlle
   Sample s;
   s.alpha = robot.alpha;
   s.active = robot.type;
+  Vec dz(nz);
   auto fill = [&](double t, const Vec& v, const Segment& sg) {
-    s.t = t;
-    s.z = v.head(nz);
-    s.u_h = -sg.K_h * (s.z - sg.s_h);
-    s.u_h_nominal = sg.robot.u_h(s.z);  // the ideal human's nominal: the robot game's u_h
-    s.u_r = sg.robot.u_r(s.z);
-    s.f_meas = s.u_h;
-    s.ref_h = sg.ref_h;
-    set_shared_ref(s, sg.robot);
+    fill_sample(s, dz, t, v, sg.K_h, sg.s_h, sg.robot, sg.ref_h);
   };
   size_t cur = 0;
   Mat E = expm(segs[0].Fv, out_dt);
@@ -334,7 +346,7 @@ LoopResult run_closed_form(const SimSetup& sc, const Game& game, const Controlle
     segs[i].v0 = v_at;
     E = expm(segs[i].Fv, out_dt);
   };
-  Vec v = segs[0].v0;
+  Vec v = segs[0].v0, v_next(nz + 1);
   for (long j = 0; j <= samples; ++j) {
     if (j > 0) {
       // exact: one factor per sample within a segment; a change between two samples is
@@ -349,7 +361,12 @@ LoopResult run_closed_form(const SimSetup& sc, const Game& game, const Controlle
         whole = false;
         enter(cur + 1, v);
       }
-      v = whole ? Vec(E * v) : Vec(expm(segs[cur].Fv, t - t_from) * v);
+      if (whole) {
+        v_next.noalias() = E * v;
+        v.swap(v_next);
+      } else {
+        v = Vec(expm(segs[cur].Fv, t - t_from) * v);
+      }
       if (cur + 1 < segs.size() && segs[cur + 1].step == k) enter(cur + 1, v);
     }
     fill(static_cast<double>(j) * out_dt, v, segs[cur]);
