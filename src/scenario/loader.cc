@@ -2,6 +2,7 @@
 // -> typed, validated Scenario per point.
 #include "scenario/loader.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <unordered_map>
@@ -55,9 +56,14 @@ bool read_text(const std::string& path, size_t limit, std::string& text, std::st
     why = "cannot open it for reading";
     return false;
   }
-  text.resize(limit + 1);
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  text.resize(static_cast<size_t>(in.gcount()));
+  // In pieces: a buffer of limit + 1 bytes (1 MiB) zeroed for every file was most of the
+  // time of loading a scenario.
+  text.clear();
+  char piece[1 << 14];
+  while (text.size() <= limit && in) {
+    in.read(piece, static_cast<std::streamsize>(std::min(sizeof piece, limit + 1 - text.size())));
+    text.append(piece, static_cast<size_t>(in.gcount()));
+  }
   if (in.bad()) {
     why = "read error";
     return false;
