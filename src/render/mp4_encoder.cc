@@ -23,7 +23,7 @@ namespace {
 // libav is loaded with dlopen on the first video or snapshot, not linked: libavcodec pulls in
 // ~130 shared libraries (every codec's and their dependencies), whose loading, relocation and
 // static initialisers cost ~0.1 s of CPU at the start of every phrisim process, video or not
-// (a third of a 57-point batch of closed-form runs). The headers still give the types.
+// (a fifth of the CPU of the 57-point Fig. 4 batch). The headers still give the types.
 #define PHRISIM_LIBAV_FUNCTIONS(X)            \
   X(avutil, av_d2q)                           \
   X(avutil, av_dict_free)                     \
