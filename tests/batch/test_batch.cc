@@ -211,6 +211,20 @@ TEST_F(Batch, OneAndTwoWorkersGiveIdenticalFilesInPointOrder) {
       EXPECT_EQ(read(run / f / file), read(two / "sweep" / f / file)) << f << "/" << file;
 }
 
+// libav (with every codec's shared libraries) is loaded for a video only: a batch without one
+// never maps it, so it does not pay its start-up. The dynamic loader's own account
+// (LD_DEBUG=files) names every object it loads, dlopen'ed ones too.
+TEST_F(Batch, ABatchWithoutVideoNeverLoadsLibav) {
+  ::setenv("LD_DEBUG", "files", 1);
+  const int rc = phrisim({"batch", "--no-plots", "-o", tmp.path / "out", sweep}, log("ld"));
+  ::unsetenv("LD_DEBUG");
+  const std::string ld = read(log("ld"));
+  ASSERT_EQ(rc, 0) << ld;
+  EXPECT_NE(ld.find("libyaml-cpp"), std::string::npos) << "no loader account:\n" << ld;
+  EXPECT_EQ(ld.find("libavcodec"), std::string::npos);
+  EXPECT_EQ(ld.find("libavformat"), std::string::npos);
+}
+
 TEST_F(Batch, Ur5PointsAreIdenticalWithOneAndTwoWorkers) {
   // Two workers share one mjModel, each point has its own mjData.
   write(tmp.path / "ur5.yaml", std::string("extends: ") + PHRISIM_SOURCE_DIR +
