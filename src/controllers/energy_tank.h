@@ -63,8 +63,8 @@ class EnergyTankPolicy : public RobotPolicy {
   void extra_values(std::vector<double>& out) const override { inner_->extra_values(out); }
   void sense(const Vec& f_meas) override { inner_->sense(f_meas); }
   const RobotBelief* belief() const override { return inner_->belief(); }
+  const EstimatedPolicy* estimation() const override { return inner_->estimation(); }
 
-  const RobotPolicy& inner() const { return *inner_; }
   const double* level() const { return &T_; }
   long limited_steps() const { return limited_steps_; }
 

@@ -86,6 +86,7 @@ EstimatedPolicy::EstimatedPolicy(const Game& truth, ControllerType type, double 
   setup.dt = dt;
   setup.prior_K = K0;
   setup.prior_s = s0;
+  setup.setpoint_law = true;  // u_h = -K_h z + c; the observer's error centred at the belief
   try {
     estimator_ = make_human_estimator(spec.estimator, setup);
   } catch (const std::invalid_argument& e) {
@@ -113,7 +114,7 @@ void EstimatedPolicy::update(long k, double t, const Vec& z, const Vec& u_h_prev
   }
   z_prev_ = z;
   u_r_prev_ = robot_.u_r(z);
-  zref_prev_ = robot_.s_r;
+  zref_prev_ = robot_.s_h;  // the believed set-point of the human's law
   t_prev_ = t;
   have_prev_ = true;
 }

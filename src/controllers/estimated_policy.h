@@ -56,6 +56,7 @@ class EstimatedPolicy : public RobotPolicy {
   bool fixed() const override { return false; }
   void sense(const Vec& f_meas) override { f_meas_ = f_meas; }
   const RobotBelief* belief() const override { return &belief_; }
+  const EstimatedPolicy* estimation() const override { return this; }
 
   const HumanEstimate& estimate() const { return estimator_->estimate(); }
   EstimatorKind estimate_kind() const { return estimator_->kind(); }

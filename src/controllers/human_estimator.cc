@@ -115,14 +115,52 @@ bool finite_all(const Vec& z, const Vec& u_h, const Vec& u_r, Eigen::Index ns, E
          u_r.allFinite();
 }
 
-class Rls : public HumanEstimator {
+// What rls and observer share: the information matrix of their regressor, the sample count,
+// and the estimate filled in from the parameters only when asked after new samples.
+class LazyEstimator : public HumanEstimator {
  public:
-  Rls(const EstimatorSpec& spec, const EstimatorSetup& s)
+  const HumanEstimate& estimate() const final {
+    if (dirty_) {
+      fill(est_);
+      est_.rcond = info_.rcond();
+      est_.identifiable = est_.rcond > tol_;
+      est_.samples = samples_;
+      dirty_ = false;
+    }
+    return est_;
+  }
+
+ protected:
+  LazyEstimator(const EstimatorSpec& spec, Eigen::Index regressors)
       : lambda_(spec.forgetting),
         tol_(spec.identifiable_rcond),
+        info_(regressors, spec.directional) {}
+  // A sample with regressor phi went into the parameters: the estimate is stale.
+  void sampled(const Vec& phi) {
+    info_.add(phi, lambda_);
+    ++samples_;
+    dirty_ = true;
+  }
+  long samples() const { return samples_; }
+  // The kind's part of the estimate: K_h, c, s_h and its extras.
+  virtual void fill(HumanEstimate& e) const = 0;
+
+  const double lambda_;
+
+ private:
+  double tol_;
+  Information info_;
+  long samples_ = 0;
+  mutable HumanEstimate est_;
+  mutable bool dirty_ = true;
+};
+
+class Rls : public LazyEstimator {
+ public:
+  Rls(const EstimatorSpec& spec, const EstimatorSetup& s)
+      : LazyEstimator(spec, s.A.rows() + 1),
         directional_(spec.directional),
-        jump_k_(spec.jump_threshold),
-        info_(s.A.rows() + 1, spec.directional) {
+        jump_k_(spec.jump_threshold) {
     const Eigen::Index ns = s.A.rows(), n = s.B.cols();
     P_ = spec.initial_covariance * Mat::Identity(ns + 1, ns + 1);
     H_ = Mat::Identity(ns + 1, ns + 1) / spec.initial_covariance;
@@ -132,7 +170,6 @@ class Rls : public HumanEstimator {
     theta_.topRows(ns) = s.prior_K.transpose();
     theta_.bottomRows(1) = (s.prior_K * s.prior_s).transpose();
     phi_ = Vec(ns + 1);
-    refresh();
   }
   void add(double, const Vec& z, const Vec& u_h, const Vec& u_r, const Vec&) override {
     const Eigen::Index ns = theta_.rows() - 1, n = theta_.cols();
@@ -144,11 +181,11 @@ class Rls : public HumanEstimator {
     // its running level (the mean square error over the last ~20 samples, jumps left out).
     const double e2 = err.squaredNorm() / static_cast<double>(n);
     const double floor = 1e-12 * (1 + u_h.squaredNorm());
-    const bool jump = jump_k_ > 0 && samples_ > 0 && e2 > jump_k_ * jump_k_ * (mse_ + floor);
+    const bool jump = jump_k_ > 0 && samples() > 0 && e2 > jump_k_ * jump_k_ * (mse_ + floor);
     if (jump)
       ++jumps_;
     else
-      mse_ = samples_ == 0 ? e2 : 0.95 * mse_ + 0.05 * e2;
+      mse_ = samples() == 0 ? e2 : 0.95 * mse_ + 0.05 * e2;
     if (directional_) {
       // Information form: H (prior included) forgets along the sample's direction only, so
       // nothing winds up at rest; theta moves by H^-1 phi err.
@@ -183,29 +220,18 @@ class Rls : public HumanEstimator {
       theta_.noalias() += g * err;
       P_ = 0.5 * (Pn + Pn.transpose());
     }
-    info_.add(phi_, lambda_);
-    ++samples_;
-    dirty_ = true;
-  }
-  const HumanEstimate& estimate() const override {
-    if (dirty_) refresh();
-    return est_;
+    sampled(phi_);
   }
   EstimatorKind kind() const override { return EstimatorKind::rls; }
 
  private:
-  void refresh() const {
+  void fill(HumanEstimate& e) const override {
     const Eigen::Index ns = theta_.rows() - 1;
-    est_.K_h = theta_.topRows(ns).transpose();
-    est_.c = theta_.bottomRows(1).transpose();
-    est_.s_h = law_setpoint(est_.K_h, est_.c);
-    est_.rcond = info_.rcond();
-    est_.identifiable = est_.rcond > tol_;
-    est_.samples = samples_;
-    est_.jumps = jumps_;
-    dirty_ = false;
+    e.K_h = theta_.topRows(ns).transpose();
+    e.c = theta_.bottomRows(1).transpose();
+    e.s_h = law_setpoint(e.K_h, e.c);
+    e.jumps = jumps_;
   }
-  double lambda_, tol_;
   bool directional_;
   double jump_k_;
   double mse_ = 0;
@@ -213,20 +239,15 @@ class Rls : public HumanEstimator {
   double trace_max_ = 0, p_max_ = 0;
   Mat P_, H_, theta_;
   Vec phi_;
-  Information info_;
-  long samples_ = 0;
-  mutable HumanEstimate est_;
-  mutable bool dirty_ = true;
 };
 
-class Observer : public HumanEstimator {
+class Observer : public LazyEstimator {
  public:
   Observer(const EstimatorSpec& spec, const EstimatorSetup& s)
-      : lambda_(spec.forgetting),
-        tol_(spec.identifiable_rcond),
+      : LazyEstimator(spec, s.A.rows() + 1),
         bias_gain_(spec.bias_gain),
         dt_(s.dt),
-        info_(s.A.rows() + 1, spec.directional) {
+        setpoint_law_(s.setpoint_law) {
     const Eigen::Index ns = s.A.rows(), n = s.B.cols();
     B_ = s.B;
     Rh_inv_ = s.R_h.size() == 0 ? Mat(Mat::Identity(n, n)) : Mat(s.R_h.inverse());
@@ -252,7 +273,6 @@ class Observer : public HumanEstimator {
     xh_ = Vec::Zero(ns);
     z_ref_last_ = Vec::Zero(ns);
     phi_ = Vec(ns + 1);
-    refresh();
   }
   void add(double, const Vec& z, const Vec& u_h, const Vec& u_r, const Vec& z_ref) override {
     const Eigen::Index ns = Ph_.rows(), n = B_.cols();
@@ -262,9 +282,11 @@ class Observer : public HumanEstimator {
       xh_ = z;  // the observer starts on the measured state
       have_x_ = true;
     }
+    const Mat L = Rh_inv_ * B_.transpose() * Ph_;
+    // A set-point law keeps its intercept when the centre of the error moves.
+    if (setpoint_law_) cb_.noalias() -= L * (zr - z_ref_last_);
     const Vec e = z - zr;
     const Vec xt = xh_ - z;  // observer error at t_k
-    const Mat L = Rh_inv_ * B_.transpose() * Ph_;
     const Vec uh_est = -L * e + cb_;
     // Observer step (exact ZOH with z held), then the gradient steps at t_k's values.
     xh_ = Phi_ * xh_ + Bd_ * (u_r + uh_est) - Gd_ * xt;
@@ -273,14 +295,8 @@ class Observer : public HumanEstimator {
     if (bias_gain_ > 0) cb_.noalias() -= dt_ * bias_gain_ * (B_.transpose() * xt);
     phi_.head(ns) = e;
     phi_(ns) = 1.0;
-    info_.add(phi_, lambda_);
     z_ref_last_ = zr;
-    ++samples_;
-    dirty_ = true;
-  }
-  const HumanEstimate& estimate() const override {
-    if (dirty_) refresh();
-    return est_;
+    sampled(phi_);
   }
   EstimatorKind kind() const override { return EstimatorKind::observer; }
 
@@ -315,26 +331,19 @@ class Observer : public HumanEstimator {
     return S;
   }
   void symmetrise() { Ph_ = sym_keep_actuated(Ph_); }
-  void refresh() const {
+  void fill(HumanEstimate& e) const override {
     const Mat L = Rh_inv_ * B_.transpose() * Ph_;
-    est_.K_h = L;
-    est_.c = L * z_ref_last_ + cb_;
-    est_.s_h = law_setpoint(est_.K_h, est_.c);
-    est_.Ph = Ph_;
-    est_.rcond = info_.rcond();
-    est_.identifiable = est_.rcond > tol_;
-    est_.samples = samples_;
-    dirty_ = false;
+    e.K_h = L;
+    e.c = L * z_ref_last_ + cb_;
+    e.s_h = law_setpoint(e.K_h, e.c);
+    e.Ph = Ph_;
   }
-  double lambda_, tol_, bias_gain_, dt_;
+  double bias_gain_, dt_;
+  bool setpoint_law_;
   Mat B_, Rh_inv_, G_, Phi_, Bd_, Gd_, Ph_;
   std::vector<bool> actuated_;
   Vec cb_, xh_, z_ref_last_, phi_;
   bool have_x_ = false;
-  Information info_;
-  long samples_ = 0;
-  mutable HumanEstimate est_;
-  mutable bool dirty_ = true;
 };
 
 class ForceTarget : public HumanEstimator {

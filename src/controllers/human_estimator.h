@@ -89,6 +89,11 @@ struct EstimatorSetup {
   double dt = 0.001;
   Mat prior_K;  // n x 2n
   Vec prior_s;  // 2n: the prior set-point (c = K s)
+  // observer: the law is a set-point law u_h = -K_h z + c whose intercept does not move with
+  // z_ref (z_ref only centres the error e = z - z_ref, e.g. at the believed set-point, so that
+  // a change of target at rest shows as a change of c, not of L_h); when z_ref moves, c_b is
+  // re-based to keep the law. false: Li's tracking law u_h = -L_h (z - z_ref(t)) + c_b.
+  bool setpoint_law = false;
 };
 std::unique_ptr<HumanEstimator> make_human_estimator(const EstimatorSpec& spec,
                                                      const EstimatorSetup& setup);

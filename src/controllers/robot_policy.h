@@ -8,6 +8,8 @@
 
 namespace phrisim {
 
+class EstimatedPolicy;
+
 struct SwitchEvent {
   double t;  // first sample under the new controller
   ControllerType from, to;
@@ -53,6 +55,9 @@ class RobotPolicy {
   virtual void sense(const Vec& /*f_meas*/) {}
   // The robot's current belief about the human, when it estimates one (else nullptr).
   virtual const RobotBelief* belief() const { return nullptr; }
+  // The policy that estimates the human (controller.human_model: estimated), for the summary's
+  // `estimation` block; nullptr otherwise. Wrappers forward it, like belief().
+  virtual const EstimatedPolicy* estimation() const { return nullptr; }
 };
 
 // Constant gains: u_r = -K_r (z - s_r).

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <stdexcept>
 #include <string>
 
 #include "common/error.h"
@@ -37,6 +38,9 @@ void check_spec(const HumanSpec& s, double dt) {
         (i > 0 && !(t > s.gain_scale_schedule[i - 1].first)))
       bad("human.gain_scale schedule: times >= 0 strictly increasing, values > 0");
   }
+  if (s.belief.update_period &&
+      (!(*s.belief.update_period > 0) || !std::isfinite(*s.belief.update_period)))
+    bad("human.belief.update_period must be > 0");
   if (s.arm_mass && (!(*s.arm_mass >= 0) || !std::isfinite(*s.arm_mass)))
     bad("human.arm_mass must be >= 0");
 }
@@ -90,15 +94,87 @@ struct Human::Impl {
   Vec ff;                 // feedforward (moving references); empty = none
   Vec u;                  // work
 
+  // belief.source: estimated: the robot's law as the human estimates it, and the last sample.
+  std::unique_ptr<HumanEstimator> est;
+  long est_period = 10;  // steps between re-solves
+  Mat Kr_solved;         // the estimated K_r of the last best response
+  Vec z_prev, ur_prev, uh_prev;
+  bool have_prev = false, have_ur = false;
+  long est_updates = 0, est_failed = 0;
+
   explicit Impl(const HumanSpec& sp) : spec(sp), gauss(sp.noise.seed) {}
 
   ControllerType belief_type() const { return spec.belief.type.value_or(robot.type); }
   double belief_alpha() const { return spec.belief.alpha.value_or(robot.alpha); }
   bool plays_robot_game() const {
-    return spec.model == "ideal" && belief_type() == robot.type && belief_alpha() == robot.alpha;
+    return spec.model == "ideal" && !est && belief_type() == robot.type &&
+           belief_alpha() == robot.alpha;
+  }
+
+  // The best response to the robot's law with gain Kr: the CARE on the loop Kr leaves, aiming
+  // at the human's own target. False (the law kept) when it has no stabilising solution.
+  bool best_response(const Mat& Kr) {
+    if (!Kr.allFinite()) return false;
+    const CombinedWeights cw = combine_weights(game.w, belief_alpha());
+    const Mat Rhr = game.w.Rhr.size() ? game.w.Rhr : Mat::Zero(Kr.rows(), Kr.rows());
+    const Mat Aa = game.A - game.Br * Kr;
+    const CareResult c = solve_care(Aa, game.Bh, cw.Q_h + Kr.transpose() * Rhr * Kr, game.w.Rh);
+    if (!c.ok() || !is_hurwitz(Aa - game.Bh * c.K)) return false;
+    K = c.K;
+    s = game.ref_h;
+    Kr_solved = Kr;
+    return true;
+  }
+  void start_estimating() {
+    const BeliefSpec& b = spec.belief;
+    const int n = game.dof(), ns = game.n_state();
+    Mat Kr0(n, ns);
+    if (b.prior_gain.empty()) {  // the symmetric guess: the robot's LQR gain of Qhh, Rh
+      const CareResult c = solve_care(game.A, game.Br, game.w.Qhh, game.w.Rh);
+      if (!c.ok()) throw RunError("human.belief.prior: the LQR gain of Qhh, Rh: " + c.message);
+      Kr0 = c.K;
+    } else {
+      if (b.prior_gain.size() != static_cast<size_t>(n * ns))
+        throw InputError("human: error: human.belief.prior.gain must hold " +
+                         std::to_string(n * ns) + " numbers");
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < ns; ++j) Kr0(i, j) = b.prior_gain[static_cast<size_t>(i * ns + j)];
+    }
+    EstimatorSetup setup;
+    setup.A = game.A;
+    setup.B = game.Br;
+    setup.R_h = game.w.Rh;  // the robot's R_r is not known: the human's own
+    setup.dt = dt;
+    setup.prior_K = Kr0;
+    setup.prior_s = game.ref_h;  // the human assumes the robot agrees with it
+    setup.setpoint_law = true;
+    try {
+      est = make_human_estimator(b.estimator, setup);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(std::string("human: error: human.belief.estimator: ") + e.what());
+    }
+    est_period = std::max(1L, std::lround(b.update_period.value_or(0.01) / dt));
+    if (!best_response(Kr0))
+      throw RunError("the human's best response to its prior of the robot cannot be solved");
+    law_type = ControllerType::ncgt;
+    law_alpha = belief_alpha();
+  }
+  // One step of the human's estimate of the robot (the previous step's sample), and every
+  // est_period steps its best response to the estimate when it moved.
+  void learn() {
+    if (have_prev && have_ur) est->add((step - 1) * dt, z_prev, ur_prev, uh_prev, s);
+    if (step == 0 || step % est_period != 0) return;
+    const HumanEstimate& e = est->estimate();
+    if (!e.identifiable) return;
+    if ((e.K_h - Kr_solved).norm() <= 1e-6 * Kr_solved.norm()) return;
+    if (best_response(e.K_h))
+      ++est_updates;
+    else
+      ++est_failed;
   }
 
   void update_law(bool force) {
+    if (est) return;  // the best response to the estimate
     if (plays_robot_game()) {
       K = robot.K_h;
       s = robot.s_h;
@@ -122,6 +198,11 @@ struct Human::Impl {
 
   void set_references(const Vec& ref_h, const ControllerGains& r) {
     robot = r;
+    if (est) {  // the best response's gain does not depend on the target
+      game.ref_h = ref_h;
+      s = ref_h;
+      return;
+    }
     if (plays_robot_game()) {
       game.ref_h = ref_h;
       update_law(false);
@@ -166,7 +247,10 @@ Human::Human(const HumanSpec& spec, const Game& game, const ControllerGains& rob
     m.game.w.Qhh = fitted->Qhh;
     m.game.w.Rh = fitted->Rh;
   }
-  m.update_law(true);
+  if (spec.belief.estimated)
+    m.start_estimating();
+  else
+    m.update_law(true);
 
   m.delay = static_cast<int>(std::lround(spec.delay / dt));
   m.history = Mat::Zero(ns, m.delay + 1);
@@ -199,6 +283,7 @@ Human& Human::operator=(Human&&) noexcept = default;
 Vec Human::effort(const Vec& z_true) {
   Impl& m = *impl_;
   const long n = m.u.size();
+  if (m.est) m.learn();
   // Perceive: the state of step k - d (the initial state before that).
   if (m.delay == 0) {
     m.u.noalias() = -m.K * (z_true - m.s);
@@ -235,9 +320,27 @@ Vec Human::effort(const Vec& z_true) {
     const double b = m.spec.saturation;
     for (long i = 0; i < n; ++i) m.u(i) = std::clamp(m.u(i), -b, b);
   }
+  if (m.est) {
+    m.z_prev = z_true;
+    m.uh_prev = m.u;
+    m.have_prev = true;
+    m.have_ur = false;
+  }
   ++m.step;
   return m.u;
 }
+
+void Human::observe_robot(const Vec& u_r) {
+  if (!impl_->est) return;
+  impl_->ur_prev = u_r;
+  impl_->have_ur = true;
+}
+
+const HumanEstimate* Human::robot_estimate() const {
+  return impl_->est ? &impl_->est->estimate() : nullptr;
+}
+long Human::belief_updates() const { return impl_->est_updates; }
+long Human::belief_failed_updates() const { return impl_->est_failed; }
 
 Vec Human::nominal(const Vec& z_true) const {
   if (impl_->ff.size()) return impl_->robot.u_h(z_true) + impl_->ff;

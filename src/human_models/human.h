@@ -54,6 +54,15 @@ class Human {
   // effort from the next effort() on, before noise, lag, rate limit and saturation, and to
   // nominal(). Empty or never called: none (the set-point laws, bit for bit).
   void set_feedforward(const Vec& u_ff);
+  // The robot's effort applied over the step of the last effort() (what the human feels):
+  // with belief.source: estimated it feeds the human's estimate of the robot's law at the next
+  // effort(); ignored otherwise.
+  void observe_robot(const Vec& u_r);
+  // belief.source: estimated: the human's estimate of the robot's law now (nullptr otherwise),
+  // and its best responses so far (succeeded, failed: the law kept).
+  const HumanEstimate* robot_estimate() const;
+  long belief_updates() const;
+  long belief_failed_updates() const;
   // True when the human is exactly the ideal player (no noise, delay, lag, limits, belief
   // mismatch or fitted gains): the closed loop is then LTI and may be solved in closed form.
   bool is_ideal() const;

@@ -9,6 +9,7 @@
 
 #include "common/types.h"
 #include "controllers/game.h"
+#include "controllers/human_estimator.h"
 
 namespace phrisim {
 
@@ -22,6 +23,15 @@ struct NoiseSpec {
 struct BeliefSpec {
   std::optional<ControllerType> type;  // default: the robot's controller
   std::optional<double> alpha;         // default: the robot's alpha
+  // source: estimated: the human is not told the robot's law; it estimates u_r = -K_r z + c_r
+  // online from the state and the robot's effort, and every update_period plays its best
+  // response to the estimate (the CARE on (A - B_r K_r, B_h, Q_h + K_r' R_hr K_r, R_h), Q_h
+  // of its own weights at the belief's alpha), aiming at its own target (Li et al. 2019).
+  bool estimated = false;
+  std::vector<double> prior_gain;  // K_r, n x 2n row-major; empty = the LQR gain of Qhh, Rh
+  EstimatorSpec estimator;
+  std::optional<double> update_period;  // s, a whole multiple of dt (nullopt: 0.01)
+  bool prior_written = false, estimator_written = false;  // the sections are written
 };
 
 struct HumanSpec {

@@ -38,4 +38,33 @@ nlohmann::ordered_json EstimationTracker::json(const EstimatedPolicy& p, const M
   return e;
 }
 
+namespace {
+nlohmann::ordered_json rows_json(const Mat& K) {
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (Eigen::Index i = 0; i < K.rows(); ++i) {
+    nlohmann::ordered_json r = nlohmann::ordered_json::array();
+    for (Eigen::Index c = 0; c < K.cols(); ++c) r.push_back(K(i, c));
+    rows.push_back(r);
+  }
+  return rows;
+}
+}  // namespace
+
+nlohmann::ordered_json human_estimation_json(const HumanEstimate& e, const Mat& K_r, const Mat& K_h,
+                                             long updates, long failed_updates,
+                                             EstimatorKind kind) {
+  nlohmann::ordered_json j;
+  if (e.K_h.rows() == K_r.rows() && e.K_h.cols() == K_r.cols() && K_r.norm() > 0)
+    j["gain_rel_error"] = (e.K_h - K_r).norm() / K_r.norm();
+  else
+    j["gain_rel_error"] = nullptr;
+  j["K_r_est"] = rows_json(e.K_h);
+  j["K_h"] = rows_json(K_h);
+  j["identifiable"] = e.identifiable;
+  j["updates"] = updates;
+  j["failed_updates"] = failed_updates;
+  j["estimator"] = to_string(kind);
+  return j;
+}
+
 }  // namespace phrisim

@@ -27,4 +27,11 @@ class EstimationTracker {
   bool converged_now_ = false, any_ = false;
 };
 
+// summary.json's `human_estimation` block (human.belief.source: estimated): {gain_rel_error:
+// ||K_r,est - K_r||_F / ||K_r||_F with K_r the gain the robot plays at the end, K_r_est and
+// K_h (the human's own law's gain at the end; rows), identifiable, updates, failed_updates (the
+// human's best responses), estimator}.
+nlohmann::ordered_json human_estimation_json(const HumanEstimate& e, const Mat& K_r, const Mat& K_h,
+                                             long updates, long failed_updates, EstimatorKind kind);
+
 }  // namespace phrisim

@@ -227,6 +227,16 @@ LoopResult Simulation::run(const Scenario& sc, const LoopOutputs& out) {
                      : run_stepped(sc, game, *policy, *human, *engine, out);
 }
 
+namespace {
+// human.belief.source: estimated: the human's estimate of the robot against the robot's gain.
+json human_estimation(const Scenario& sc, const Simulation& sim) {
+  const RobotBelief* b = sim.policy->belief();
+  return human_estimation_json(*sim.human->robot_estimate(), b ? b->K_r : sim.policy->gains().K_r,
+                               sim.human->law_gain(), sim.human->belief_updates(),
+                               sim.human->belief_failed_updates(), sc.human.belief.estimator.kind);
+}
+}  // namespace
+
 PointOutcome run_point(const ScenarioPoint& point, const fs::path& dir, const RunOptions& opt) {
   const auto wall_start = std::chrono::steady_clock::now();
   ensure_directory(dir);
@@ -289,8 +299,7 @@ PointOutcome simulate_point(const ScenarioPoint& point, const RunOptions& opt,
     }
     for (const std::string& c : sim.policy->extra_columns()) cols.engine_extras.push_back(c);
     // controller.human_model: estimated: the estimate's columns and summary block.
-    const RobotPolicy* own = sim.tank ? &sim.tank->inner() : sim.policy.get();  // under a tank
-    const auto* estimating = dynamic_cast<const EstimatedPolicy*>(own);
+    const EstimatedPolicy* estimating = sim.policy->estimation();  // through a tank too
     cols.estimation = estimating != nullptr;
     std::unique_ptr<EstimationTracker> tracker;
     if (estimating) tracker = std::make_unique<EstimationTracker>(sc.task.ref_r);
@@ -350,6 +359,7 @@ PointOutcome simulate_point(const ScenarioPoint& point, const RunOptions& opt,
       summary["alpha_final"] = sim.policy->alpha();
     }
     if (tracker) summary["estimation"] = tracker->json(*estimating, sim.human->law_gain());
+    if (sim.human->robot_estimate()) summary["human_estimation"] = human_estimation(sc, sim);
     const auto warnings = sim.engine->warnings();
     if (!warnings.empty()) summary["warnings"] = warnings;
     outcome.ok = r.ok;

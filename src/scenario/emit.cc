@@ -168,6 +168,10 @@ class EmitVisitor final : public FieldVisitor {
   void number_list(const char* k, std::vector<double>& x, const char*, const Doc&) override {
     put(k, list(x, num));
   }
+  // An empty matrix is a default computed when the run is built (not written).
+  void number_rows(const char* k, std::vector<double>& x, const char* w, const Doc& d) override {
+    if (!x.empty()) number_list(k, x, w, d);
+  }
   void quiet_number_or_schedule(const char* k, double& x,
                                 std::vector<std::pair<double, double>>& sch, double default_value,
                                 Range, Range, const Doc&) override {
@@ -175,6 +179,10 @@ class EmitVisitor final : public FieldVisitor {
   }
   void quiet_boolean(const char* k, bool& x, const Doc&) override {
     if (x) put(k, "true");
+  }
+  void quiet_choice(const char* k, std::string& x, std::initializer_list<const char*>,
+                    const char* default_value, const Doc&) override {
+    if (x != default_value) put(k, x);
   }
   void name_list(const char* k, std::vector<std::string>& x, std::initializer_list<const char*>,
                  const Size&, const char*, const Doc&) override {

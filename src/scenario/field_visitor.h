@@ -151,6 +151,12 @@ class FieldVisitor {
     number_or_schedule(key, x, schedule, values, times, "", doc);
   }
   virtual void quiet_boolean(const char* key, bool& x, const Doc& doc) { boolean(key, x, doc); }
+  virtual void quiet_choice(const char* key, std::string& x,
+                            std::initializer_list<const char*> values, const char* default_value,
+                            const Doc& doc) {
+    (void)default_value;
+    choice(key, x, values, doc);
+  }
 
   // A constraint between keys, checked by the loader right here (after the keys above it).
   virtual void check(const std::function<void(const CheckContext&)>& /*fn*/) {}

@@ -15,7 +15,6 @@
 #include <string>
 
 #include "common/numfmt.h"
-#include "controllers/care.h"
 #include "scenario/convert.h"
 #include "scenario/yaml_tree.h"
 
@@ -212,7 +211,8 @@ void visit_controller(FieldVisitor& v, ControllerSpec& c, int n) {
 }
 
 // controller.human_model (interface.md "What the robot knows about the human").
-void visit_estimator(FieldVisitor& v, EstimatorSpec& e, int n) {
+void visit_estimator(FieldVisitor& v, EstimatorSpec& e, int n,
+                     const char* owner = "controller.human_model") {
   std::string kind = to_string(e.kind);
   v.choice("kind", kind, {"rls", "observer", "force"},
            {"",
@@ -225,10 +225,9 @@ void visit_estimator(FieldVisitor& v, EstimatorSpec& e, int n) {
            {"", "per sample, in (0, 1]; rls, and the information matrix of `identifiable`"});
   v.check([&](const CheckContext& k) {
     if (e.forgetting > 1)
-      k.fail(k.node("forgetting"),
-             "controller.human_model.estimator.forgetting must be in (0, "
-             "1] (got " +
-                 fmt_double(e.forgetting) + ")");
+      k.fail(k.node("forgetting"), std::string(owner) +
+                                       ".estimator.forgetting must be in (0, 1] (got " +
+                                       fmt_double(e.forgetting) + ")");
   });
   v.boolean("directional", e.directional,
             {"", "rls: forget only along the direction each sample informs (no wind-up at rest)"});
@@ -274,17 +273,8 @@ void visit_human_model(FieldVisitor& v, HumanModelSpec& h, const Scenario& sc) {
                         std::to_string(h.prior_gain.size()) + " numbers)");
         return;
       }
-      if (!h.enabled) return;
-      const PlantStateSpace ss = plant_state_space(sc.plant);
-      const CareResult c = solve_care(ss.A, ss.B, sc.weights.Qrr, sc.weights.Rr);
-      if (!c.ok())
-        k.fail(nullptr,
-               "controller.human_model.prior: the default gain (the LQR gain of Qrr, "
-               "Rr) cannot be solved: " +
-                   c.message);
+      // Not written: left empty (and out of the resolved YAML), the policy computes it.
       h.prior_gain.clear();
-      for (Eigen::Index i = 0; i < c.K.rows(); ++i)
-        for (Eigen::Index j = 0; j < c.K.cols(); ++j) h.prior_gain.push_back(c.K(i, j));
     });
   });
   v.section("estimator", {"", "how the robot estimates the human's law"},
@@ -310,6 +300,13 @@ void check_sharing(const CheckContext& k, const Scenario& s) {
 
 // controller.human_model against the rest: a fixed game, update_period on the step grid.
 void check_human_model(const CheckContext& k, const Scenario& s) {
+  const BeliefSpec& b = s.human.belief;
+  if (b.estimated && !whole_multiple(b.update_period.value_or(0.01), s.sim.dt))
+    k.fail(k.first_of(
+               {k.node_at({"human", "belief", "update_period"}), k.node_at({"human", "belief"})}),
+           "human.belief.update_period must be a whole multiple of sim.dt (got " +
+               fmt_double(b.update_period.value_or(0.01)) + " s, dt = " + fmt_double(s.sim.dt) +
+               " s)");
   const HumanModelSpec& h = s.controller.human_model;
   if (!h.enabled || !h.estimated) return;
   const ControllerSpec& c = s.controller;
@@ -337,9 +334,29 @@ void visit_noise(FieldVisitor& v, NoiseSpec& s) {
   v.seed("seed", s.seed, {});
 }
 
-void visit_belief(FieldVisitor& v, BeliefSpec& b) {
+void visit_belief(FieldVisitor& v, BeliefSpec& b, int n) {
   v.optional_game("type", b.type, {"", "", "the robot's controller"});
   v.optional_number("alpha", b.alpha, Range::open01, {"", "", "the robot's alpha"});
+  // source: estimated (interface.md: the human estimates the robot the same way).
+  std::string source = b.estimated ? "estimated" : "known";
+  v.quiet_choice("source", source, {"known", "estimated"}, "known",
+                 {"", "known: the robot's law; estimated: online, and the best response to it"});
+  b.estimated = source == "estimated";
+  v.optional_section("prior", b.prior_written, {"", "the human's first guess of the robot"}, [&] {
+    v.number_rows("gain", b.prior_gain, "numbers (K_r, n x 2n)",
+                  {"", "K_r, n rows of 2n (or one list, row by row)",
+                   "the robot's LQR gain with Qrr := Qhh, Rr := Rh"});
+    v.check([&](const CheckContext& k) {
+      if (k.node("gain") && b.prior_gain.size() != static_cast<size_t>(2 * n * n))
+        k.fail(k.node("gain"), "human.belief.prior.gain must be n x 2n = " + std::to_string(n) +
+                                   " x " + std::to_string(2 * n) + " (got " +
+                                   std::to_string(b.prior_gain.size()) + " numbers)");
+    });
+  });
+  v.optional_section("estimator", b.estimator_written, {"", "how the human estimates the robot"},
+                     [&] { visit_estimator(v, b.estimator, n, "human.belief"); });
+  v.optional_number("update_period", b.update_period, Range::positive,
+                    {"s", "a whole multiple of sim.dt: how often the human re-solves", "0.01"});
 }
 
 void check_fit(const CheckContext& k, const HumanSpec& h) {
@@ -355,7 +372,7 @@ void check_fit(const CheckContext& k, const HumanSpec& h) {
                     "; expected a fit file written by `phrisim ioc`)");
 }
 
-void visit_human(FieldVisitor& v, HumanSpec& h) {
+void visit_human(FieldVisitor& v, HumanSpec& h, int n) {
   v.choice("model", h.model, {"ideal", "ioc"}, {});
   v.path("fit", h.fit, {"", "the fit file of `phrisim ioc`; required with `model: ioc`"});
   v.check([&](const CheckContext& k) { check_fit(k, h); });
@@ -365,7 +382,7 @@ void visit_human(FieldVisitor& v, HumanSpec& h) {
   v.number("saturation", h.saturation, Range::positive, Inf::allowed, {"N"});
   v.number("rate_limit", h.rate_limit, Range::positive, Inf::allowed, {"N/s"});
   v.section("belief", {"", "`{}`: the human believes what the robot runs"},
-            [&] { visit_belief(v, h.belief); });
+            [&] { visit_belief(v, h.belief, n); });
   v.quiet_number_or_schedule("gain_scale", h.gain_scale, h.gain_scale_schedule, 1.0,
                              Range::positive, Range::nonneg,
                              {"",
@@ -601,7 +618,7 @@ void visit_scenario(FieldVisitor& v, Scenario& s) {
                        {"", "what the robot knows about the human", "absent (known)"},
                        [&] { visit_human_model(v, s.controller.human_model, s); });
   });
-  v.section("human", {}, [&] { visit_human(v, s.human); });
+  v.section("human", {}, [&] { visit_human(v, s.human, s.dof()); });
   v.section("sim", {}, [&] { visit_sim(v, s.sim, s.dof()); });
   v.section("metrics", {}, [&] { visit_metrics(v, s.metrics, s.sim.duration); });
   v.check([&](const CheckContext& k) { check_ref_h_schedule(k, s); });

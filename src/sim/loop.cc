@@ -205,6 +205,7 @@ void Stepper::prepare() {
 bool Stepper::advance(const Vec& u_r) {
   Sample& s = s_;
   if (&u_r != &s.u_r) s.u_r = u_r;
+  human_.observe_robot(s.u_r);  // human.belief.source: estimated learns from it
   const long k = k_;
   const bool is_output = k % stride_ == 0;
   const bool is_frame = next_frame_ < frames_.size() && frames_[next_frame_] == k;

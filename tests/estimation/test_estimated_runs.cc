@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include <map>
@@ -181,6 +182,71 @@ TEST(EstimatedRun, RlsFollowsAMindChangeWithinTwoSeconds) {
   const RunOut known = run_text("extends: ../beyond/mind_change_base.yaml\nname: t\n");
   EXPECT_NEAR(est.summary["final_state"][0].get<double>(),
               known.summary["final_state"][0].get<double>(), 1e-3);
+}
+
+TEST(EstimatedRun, EstimationPassesThroughAnEnergyTank) {
+  // RobotPolicy::estimation() through the tank: a tank that never limits (far more energy
+  // than the run uses) gives the run without one, estimation block included.
+  const RunOut plain = run_text(sim1(true));
+  const RunOut tank =
+      run_text(sim1(true, "  energy_tank: {enabled: true, initial: 1e9, max: 2e9, min: 0.01}\n"));
+  ASSERT_TRUE(tank.summary.contains("estimation"));
+  EXPECT_EQ(tank.summary["estimation"], plain.summary["estimation"]);
+  EXPECT_EQ(tank.col.at("refh_est_1"), plain.col.at("refh_est_1"));
+}
+
+TEST(EstimatedRun, UnwrittenPriorGainIsTheLqrGainOfTheRobotsWeights) {
+  // Absent from the resolved scenario, computed when the policy is built: the same run as the
+  // LQR gain of Qrr, Rr written out (the CARE solved here, printed to round-trip).
+  const std::string file = std::string(PHRISIM_SOURCE_DIR) + "/scenarios/estimation/t.yaml";
+  const LoadedScenario ls = load_scenario_text(sim1(true), file);
+  EXPECT_TRUE(ls.points.at(0).scenario.controller.human_model.prior_gain.empty());
+  EXPECT_EQ(ls.points.at(0).resolved_yaml().find("gain:"), std::string::npos)
+      << ls.points.at(0).resolved_yaml();
+  const Game g = paper_game();
+  const CareResult c = solve_care(g.A, g.Bh, g.w.Qrr, g.w.Rr);
+  ASSERT_TRUE(c.ok());
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "controller.human_model.prior.gain=[[%.17g, %.17g]]", c.K(0, 0),
+                c.K(0, 1));
+  const RunOut absent = run_text(sim1(true));
+  const RunOut written = run_text(sim1(true), {buf});
+  EXPECT_EQ(absent.col.at("kh_est_1_1"), written.col.at("kh_est_1_1"));
+  EXPECT_EQ(absent.col.at("x_1"), written.col.at("x_1"));
+}
+
+// Nash gains of the paper's game under NCGT at alpha 0.5, solved here as a mutual best
+// response (the coupled Riccati equations by iteration), independent of the runner.
+void nash_gains(Mat& K_h, Mat& K_r) {
+  const Game g = paper_game();
+  const CombinedWeights cw = combine_weights(g.w, 0.5);
+  K_h = solve_care(g.A, g.Bh, cw.Q_h, g.w.Rh).K;
+  K_r = solve_care(g.A, g.Br, cw.Q_r, g.w.Rr).K;
+  for (int it = 0; it < 500; ++it) {
+    K_h = solve_care(g.A - g.Br * K_r, g.Bh, cw.Q_h, g.w.Rh).K;
+    K_r = solve_care(g.A - g.Bh * K_h, g.Br, cw.Q_r, g.w.Rr).K;
+  }
+}
+
+Mat row_of(const nlohmann::ordered_json& rows) {
+  Mat K(1, 2);
+  K << rows[0][0].get<double>(), rows[0][1].get<double>();
+  return K;
+}
+
+TEST(EstimatedRun, HumanEstimatesTheRobotsGain) {
+  // human.belief.source: estimated against a robot that plays the Nash gain it knows: the
+  // human's estimate ends at the robot's true gain, and its best response at the Nash K_h.
+  Mat Kh, Kr;
+  nash_gains(Kh, Kr);
+  const RunOut r =
+      run_text(sim1(false, "human:\n  belief: {source: estimated}\n"), {"controller.type=ncgt"});
+  const auto& e = r.summary.at("human_estimation");
+  EXPECT_LT((row_of(e["K_r_est"]) - Kr).norm() / Kr.norm(), 1e-3) << e.dump();
+  EXPECT_LT(e["gain_rel_error"].get<double>(), 1e-3);
+  EXPECT_LT((row_of(e["K_h"]) - Kh).norm() / Kh.norm(), 1e-3) << e.dump();
+  EXPECT_TRUE(e["identifiable"].get<bool>());
+  EXPECT_GE(e["updates"].get<long>(), 1);
 }
 
 TEST(EstimatedRun, Ur5SetPointWithinFiveMillimetresByThreeSeconds) {
