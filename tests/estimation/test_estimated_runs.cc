@@ -201,8 +201,9 @@ TEST(EstimatedRun, UnwrittenPriorGainIsTheLqrGainOfTheRobotsWeights) {
   const std::string file = std::string(PHRISIM_SOURCE_DIR) + "/scenarios/estimation/t.yaml";
   const LoadedScenario ls = load_scenario_text(sim1(true), file);
   EXPECT_TRUE(ls.points.at(0).scenario.controller.human_model.prior_gain.empty());
-  EXPECT_EQ(ls.points.at(0).resolved_yaml().find("gain:"), std::string::npos)
-      << ls.points.at(0).resolved_yaml();
+  const std::string yaml = ls.points.at(0).resolved_yaml();
+  EXPECT_NE(yaml.find("prior: {ref_h: [0.5, 0]}"), std::string::npos) << yaml;  // no gain key
+  EXPECT_EQ(yaml.find(", gain:"), std::string::npos) << yaml;
   const Game g = paper_game();
   const CareResult c = solve_care(g.A, g.Bh, g.w.Qrr, g.w.Rr);
   ASSERT_TRUE(c.ok());
@@ -283,6 +284,9 @@ TEST(EstimatedRun, BadKeysNameTheirPlace) {
       {"controller.human_model.prior.gain=[[1, 2], [3, 4]]", "1 x 2"},
       {"controller.human_model.estimator.kind=kalman", "kind"},
       {"controller.type=switching", "fixed game"},
+      {"human.belief={source: estimated, update_period: 0.0015}", "human.belief.update_period"},
+      {"human.belief={source: estimated, prior: {gain: [1]}}", "human.belief.prior.gain"},
+      {"human.belief={source: guessed}", "source"},
   };
   for (const auto& [set, what] : bad) {
     try {

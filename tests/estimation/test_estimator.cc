@@ -218,6 +218,29 @@ TEST(Estimator, ObserverIsExactAtTheTrueLaw) {
   EXPECT_EQ(e.Ph(0, 1), e.Ph(1, 0));
 }
 
+TEST(Estimator, ObserverSetPointLawIsExactWhereverTheErrorIsCentred) {
+  // setpoint_law: the law -K z + c is absolute; z_ref only centres the error. Started at the
+  // true law, the estimate stays exact while the centre jumps around (the intercept is
+  // re-based at each move), and the set-point is the true one (not counted twice).
+  const Mat K = row2(40, 12), Kr = row2(30, 10);
+  const Samples d = run(kPaper, K, v2(1, 0), Kr, v2(0.5, 0), 3000, 1.0);
+  EstimatorSpec spec;
+  spec.kind = EstimatorKind::observer;
+  spec.gamma = 1e4;
+  spec.bias_gain = 1e3;
+  EstimatorSetup setup = setup_for(kPaper, K, v2(1, 0));
+  setup.setpoint_law = true;
+  auto est = make_human_estimator(spec, setup);
+  for (size_t i = 0; i < d.z.size(); ++i) {
+    const Vec centre = v2(i < 1000 ? 1.0 : (i < 2000 ? 0.3 : -2.0), 0);
+    est->add(i * 1e-3, d.z[i], d.uh[i], d.ur[i], centre);
+    if (i == 0 || i == 1500) EXPECT_NEAR(est->estimate().s_h(0), 1.0, 1e-9) << i;
+  }
+  const HumanEstimate& e = est->estimate();
+  EXPECT_LT((e.K_h - K).norm() / K.norm(), 1e-9) << e.K_h;
+  EXPECT_NEAR(e.s_h(0), 1.0, 1e-9);
+}
+
 TEST(Estimator, ObserverConvergesToTheTrueGainUnderExcitation) {
   // Li et al.'s tracking setting: e = z - z_ref(t), the human's law -L e, a moving reference.
   const Mat L = row2(40, 12), Lr = row2(30, 10);
