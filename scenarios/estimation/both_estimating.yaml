@@ -3,8 +3,10 @@
 # human's (controller.human_model, rls) and best-responds to it every 10 ms; the human
 # estimates the robot's (human.belief.source: estimated, rls) and best-responds to it every
 # 10 ms. Each starts from the LQR gain of its own weights as its guess of the partner's gain.
-# Mutual best responses at the true gains are the Nash equilibrium, so both laws should end at
-# the complete-information Nash gains.
+# Mutual best responses at the true gains are the Nash equilibrium, but in this set-point task
+# they do not get there: each sees a partner whose gain changes every 10 ms, and the data stop
+# exciting once the state is at rest (docs/estimation.md: the run ends at 3.58 m). Shipped as
+# that failure case; with a robot that knows its law, the human's estimate converges (tests).
 extends: ../paper/base.yaml
 name: both_estimating
 controller:
