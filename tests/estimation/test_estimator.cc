@@ -234,7 +234,9 @@ TEST(Estimator, ObserverSetPointLawIsExactWhereverTheErrorIsCentred) {
   for (size_t i = 0; i < d.z.size(); ++i) {
     const Vec centre = v2(i < 1000 ? 1.0 : (i < 2000 ? 0.3 : -2.0), 0);
     est->add(i * 1e-3, d.z[i], d.uh[i], d.ur[i], centre);
-    if (i == 0 || i == 1500) EXPECT_NEAR(est->estimate().s_h(0), 1.0, 1e-9) << i;
+    if (i == 0 || i == 1500) {
+      EXPECT_NEAR(est->estimate().s_h(0), 1.0, 1e-9) << i;
+    }
   }
   const HumanEstimate& e = est->estimate();
   EXPECT_LT((e.K_h - K).norm() / K.norm(), 1e-9) << e.K_h;
