@@ -12,3 +12,7 @@ target_link_libraries(test_moving_refs PRIVATE phrisim_runner)
 # scenarios/li2019: Li et al. 2019's Nash gains and the sharing rule's convergence.
 phrisim_test(test_li2019 test_li2019.cc)
 target_link_libraries(test_li2019 PRIVATE phrisim_runner)
+# SO(3) helpers (Eigen only) against closed forms.
+phrisim_test(test_so3 test_so3.cc)
+target_include_directories(test_so3 PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(test_so3 PRIVATE Eigen3::Eigen)

@@ -5,6 +5,7 @@
 
 #include "common/error.h"
 #include "common/numfmt.h"
+#include "sim/so3.h"
 
 namespace phrisim {
 
@@ -36,48 +37,6 @@ std::string fmt_list(const Vec& x) {
   std::string t = "[";
   for (Eigen::Index i = 0; i < x.size(); ++i) t += (i ? ", " : "") + fmt_double(x(i));
   return t + "]";
-}
-
-Eigen::Matrix3d hat(const Eigen::Vector3d& w) {
-  Eigen::Matrix3d W;
-  W << 0, -w(2), w(1), w(2), 0, -w(0), -w(1), w(0), 0;
-  return W;
-}
-
-// SO(3) exponential and logarithm (rotation vectors), and the left Jacobian J_l(phi) with
-// d/dt Exp(phi) = hat(J_l(phi) dphi/dt) Exp(phi), and its inverse. Series below 1e-4 rad,
-// where the closed forms lose digits.
-Eigen::Matrix3d exp_so3(const Eigen::Vector3d& phi) {
-  const double th = phi.norm();
-  if (th == 0.0) return Eigen::Matrix3d::Identity();
-  return Eigen::AngleAxisd(th, phi / th).toRotationMatrix();
-}
-
-Eigen::Vector3d log_so3(const Eigen::Matrix3d& R) {
-  const Eigen::AngleAxisd aa(R);
-  return aa.angle() * aa.axis();
-}
-
-Eigen::Matrix3d left_jacobian(const Eigen::Vector3d& phi) {
-  const double th = phi.norm(), t2 = th * th;
-  const double a = th < 1e-4 ? 0.5 - t2 / 24 : (1 - std::cos(th)) / t2;
-  const double b = th < 1e-4 ? 1.0 / 6 - t2 / 120 : (th - std::sin(th)) / (t2 * th);
-  const Eigen::Matrix3d P = hat(phi);
-  return Eigen::Matrix3d::Identity() + a * P + b * P * P;
-}
-
-Eigen::Matrix3d left_jacobian_inverse(const Eigen::Vector3d& phi) {
-  const double th = phi.norm(), t2 = th * th;
-  const double c = th < 1e-4 ? 1.0 / 12 + t2 / 720
-                             : (1 - 0.5 * th * std::cos(0.5 * th) / std::sin(0.5 * th)) / t2;
-  const Eigen::Matrix3d P = hat(phi);
-  return Eigen::Matrix3d::Identity() - 0.5 * P + c * P * P;
-}
-
-// Rotation vector of R for small angles: vee(R - R')/2 = sin(theta) * axis. phrisim holds the
-// orientation within milliradians, where this differs from theta * axis by theta^3 / 6.
-Eigen::Vector3d small_rotation(const Eigen::Matrix3d& R) {
-  return 0.5 * Eigen::Vector3d(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
 }
 
 void check_sensor(const SensorSpec& s) {
@@ -167,8 +126,8 @@ MujocoEngine::MujocoEngine(std::shared_ptr<const MujocoScene> scene, const SimSe
     for (int it = 0; it < 50; ++it) {
       Vec6 e;
       e.head<3>() = p_target - pos_;
-      e.tail<3>() = has_rotation_ ? log_so3(R_target * R_.transpose())
-                                  : small_rotation(R_target * R_.transpose());
+      e.tail<3>() = has_rotation_ ? so3::log(R_target * R_.transpose())
+                                  : so3::small_rotation(R_target * R_.transpose());
       err = e.norm();
       if (err < 1e-13) break;
       const Vec6 dq = J_.fullPivLu().solve(e);
@@ -182,7 +141,7 @@ MujocoEngine::MujocoEngine(std::shared_ptr<const MujocoScene> scene, const SimSe
   }
   if (!v0.isZero(0)) {
     Vec6 tw = Vec6::Zero();
-    const Eigen::Vector3d phi_b = base_R_.transpose() * log_so3(R_ * R0_.transpose());
+    const Eigen::Vector3d phi_b = base_R_.transpose() * so3::log(R_ * R0_.transpose());
     Eigen::Vector3d phidot_b = Eigen::Vector3d::Zero();
     for (int i = 0; i < n_; ++i) {
       const auto k = static_cast<size_t>(i);
@@ -191,7 +150,7 @@ MujocoEngine::MujocoEngine(std::shared_ptr<const MujocoScene> scene, const SimSe
       else
         tw.head<3>() += v0(i) * axes_[k];
     }
-    if (has_rotation_) tw.tail<3>() = base_R_ * (left_jacobian(phi_b) * phidot_b);
+    if (has_rotation_) tw.tail<3>() = base_R_ * (so3::left_jacobian(phi_b) * phidot_b);
     const Vec6 qd = J_.fullPivLu().solve(tw);
     for (int i = 0; i < kUr5Joints; ++i) d->qvel[ids_.dof_adr[static_cast<size_t>(i)]] = qd(i);
   }
@@ -214,7 +173,7 @@ void MujocoEngine::target_pose(const Vec& x, Eigen::Vector3d& p, Eigen::Matrix3d
     else
       p += x(i) * axes_[k];
   }
-  R = has_rotation_ ? Eigen::Matrix3d(exp_so3(phi) * R0_) : R0_;
+  R = has_rotation_ ? Eigen::Matrix3d(so3::exp(phi) * R0_) : R0_;
 }
 
 void MujocoEngine::read_state() {
@@ -235,8 +194,8 @@ void MujocoEngine::read_state() {
   omega_ = J_.bottomRows<3>() * qd_;
   Eigen::Vector3d phi_b = Eigen::Vector3d::Zero(), phidot_b = Eigen::Vector3d::Zero();
   if (has_rotation_) {
-    phi_b = base_R_.transpose() * log_so3(R_ * R0_.transpose());
-    phidot_b = left_jacobian_inverse(phi_b) * (base_R_.transpose() * omega_);
+    phi_b = base_R_.transpose() * so3::log(R_ * R0_.transpose());
+    phidot_b = so3::left_jacobian_inverse(phi_b) * (base_R_.transpose() * omega_);
   }
   const Eigen::Vector3d dp = pos_ - p0_;
   for (int i = 0; i < n_; ++i) {
@@ -361,7 +320,7 @@ bool MujocoEngine::step(const Vec& u_h, const Vec& u_r) {
     target_pose(s.head(n_), p_target, R_target);
     Vec6 e;
     e.head<3>() = p_target - pos_;
-    e.tail<3>() = small_rotation(R_target * R_.transpose());
+    e.tail<3>() = so3::small_rotation(R_target * R_.transpose());
     // 4. Joint velocity reference through the damped pseudo-inverse J'(JJ' + lambda^2 I)^-1.
     Mat6 A = J_ * J_.transpose();
     A.diagonal().array() += limits_.damping_lambda * limits_.damping_lambda;
@@ -399,7 +358,7 @@ bool MujocoEngine::step(const Vec& u_h, const Vec& u_r) {
     const double pos_err = (p_target - pos_).norm();
     if (pos_err > limits_.max_position_error)
       return fail("lost track of the reference: position error " + fmt_double(pos_err) + " m");
-    const double rot_err = small_rotation(R_target * R_.transpose()).norm();
+    const double rot_err = so3::small_rotation(R_target * R_.transpose()).norm();
     if (rot_err > limits_.max_orientation_error)
       return fail("lost the orientation: error " + fmt_double(rot_err) + " rad");
     return true;
