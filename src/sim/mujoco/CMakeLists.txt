@@ -4,6 +4,7 @@ add_library(phrisim_mujoco
   mujoco_messages.cc
   mujoco_scene.cc
   mujoco_engine.cc
+  human_wrench.cc
   ur5_urdf.cc)
 target_include_directories(phrisim_mujoco PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(phrisim_mujoco PUBLIC phrisim_sim phrisim_common Eigen3::Eigen mujoco::mujoco

@@ -5,6 +5,7 @@
 
 #include "common/error.h"
 #include "common/numfmt.h"
+#include "sim/mujoco/human_wrench.h"
 #include "sim/so3.h"
 
 namespace phrisim {
@@ -211,34 +212,10 @@ void MujocoEngine::read_state() {
 }
 
 void MujocoEngine::read_force() {
-  const mjData* d = d_.get();
-  // The sensor gives the force of the wrist on the handle in the site frame; the handle's own
-  // weight and inertia are removed with its acceleration (MuJoCo's cacc carries -gravity), so
-  // what remains is the human's force: m (a - g) = F_wrist + F_human.
-  const Eigen::Vector3d f_site(d->sensordata + ids_.force_adr);
-  const Eigen::Vector3d f_wrist = R_ * f_site;  // R_ is still the orientation the sensor used
-  // The handle's acceleration from MuJoCo's com-based cacc/cvel (what mj_objectAcceleration
-  // computes, without its cost in MuJoCo 2.2): a = a_c + alpha x r + omega x (v_c + omega x r).
-  const int b = ids_.handle_body;
-  const Eigen::Vector3d r = pos_ - Eigen::Vector3d(d->subtree_com + 3 * m_->body_rootid[b]);
-  const Eigen::Vector3d omega(d->cvel + 6 * b), v_c(d->cvel + 6 * b + 3);
-  const Eigen::Vector3d alpha(d->cacc + 6 * b), a_c(d->cacc + 6 * b + 3);
-  const Eigen::Vector3d acc = a_c + alpha.cross(r) + omega.cross(v_c + omega.cross(r));
-  const Eigen::Vector3d f_human = ids_.handle_mass * acc - f_wrist;
-  if (arm_mass_ > 0)
-    acc_ = acc + Eigen::Vector3d(m_->opt.gravity[0], m_->opt.gravity[1],
-                                 m_->opt.gravity[2]);  // cacc carries -g
-  // The torque likewise, about the site (= the centre of mass): I alpha + omega x I omega =
-  // T_wrist + T_human, with the handle's inertia in the world frame.
-  Eigen::Vector3d t_human = Eigen::Vector3d::Zero();
-  if (has_rotation_) {
-    const Eigen::Vector3d t_wrist = R_ * Eigen::Vector3d(d->sensordata + ids_.torque_adr);
-    const Eigen::Matrix3d Ri =
-        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->ximat + 9 * b);
-    const Eigen::Matrix3d I_w =
-        Ri * Eigen::Vector3d(m_->body_inertia + 3 * b).asDiagonal() * Ri.transpose();
-    t_human = I_w * alpha + omega.cross(I_w * omega) - t_wrist;
-  }
+  const HandleWrench w = human_wrench(*m_, *d_, ids_);
+  const Eigen::Vector3d& f_human = w.force;
+  const Eigen::Vector3d t_human = has_rotation_ ? w.torque : Eigen::Vector3d::Zero();
+  acc_ = w.acceleration;  // read only with an arm mass
 
   // The reading in task coordinates, with the sensor's imperfections per component.
   f_world_ = f_human;
