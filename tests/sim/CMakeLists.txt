@@ -16,3 +16,6 @@ target_link_libraries(test_li2019 PRIVATE phrisim_runner)
 phrisim_test(test_so3 test_so3.cc)
 target_include_directories(test_so3 PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(test_so3 PRIVATE Eigen3::Eigen)
+# The force/torque sensor's imperfections (bias, noise, filter, deadband).
+phrisim_test(test_force_sensor test_force_sensor.cc)
+target_link_libraries(test_force_sensor PRIVATE phrisim_sim)

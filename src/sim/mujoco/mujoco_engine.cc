@@ -40,16 +40,6 @@ std::string fmt_list(const Vec& x) {
   return t + "]";
 }
 
-void check_sensor(const SensorSpec& s) {
-  auto need = [](bool ok, const char* what) {
-    if (!ok) throw InputError(std::string("sim.sensor.") + what);
-  };
-  need(std::isfinite(s.noise_std) && s.noise_std >= 0, "noise_std: error: must be >= 0 (N)");
-  need(std::isfinite(s.bias), "bias: error: must be finite (N)");
-  need(std::isfinite(s.filter_tau) && s.filter_tau >= 0, "filter_tau: error: must be >= 0 (s)");
-  need(std::isfinite(s.deadband) && s.deadband >= 0, "deadband: error: must be >= 0 (N)");
-}
-
 }  // namespace
 
 MujocoEngine::MujocoEngine(std::shared_ptr<const MujocoScene> scene, const SimSetup& sc,
@@ -58,12 +48,10 @@ MujocoEngine::MujocoEngine(std::shared_ptr<const MujocoScene> scene, const SimSe
       limits_(limits),
       admittance_(sc.plant.M, sc.plant.D, sc.plant.K, sc.sim.dt),
       h_(sc.sim.dt),
-      sensor_(sc.sim.sensor),
-      noise_(sc.sim.sensor.seed) {
+      sensor_(sc.sim.sensor, sc.dof(), sc.sim.dt) {
   if (!scene_) throw RunError("mujoco engine: no scene");
   install_mujoco_handlers();
   ScopedMujocoMessages route(messages_);
-  check_sensor(sensor_);
   n_ = sc.dof();
   const std::vector<std::string> names = task_axis_names(sc);
   std::vector<int> index;
@@ -104,7 +92,7 @@ MujocoEngine::MujocoEngine(std::shared_ptr<const MujocoScene> scene, const SimSe
     base_coord_.push_back(i % 3);
     has_rotation_ = has_rotation_ || i >= 3;
   }
-  filtered_ = Vec::Zero(n_);
+  f_true_ = Vec::Zero(n_);
   f_task_ = Vec::Zero(n_);
   f_in_ = Vec::Zero(n_);
   z_ = Vec::Zero(2 * n_);
@@ -159,7 +147,6 @@ MujocoEngine::MujocoEngine(std::shared_ptr<const MujocoScene> scene, const SimSe
   read_state();
   admittance_.reset(x0, v0);
 
-  filter_gain_ = sensor_.filter_tau > 0 ? -std::expm1(-h_ / sensor_.filter_tau) : 1.0;
   tau_.setZero();
   if (!check_state()) throw RunError("mujoco engine: the start state is invalid: " + failure_);
 }
@@ -218,21 +205,16 @@ void MujocoEngine::read_force() {
   acc_ = w.acceleration;  // read only with an arm mass
 
   // The reading in task coordinates, with the sensor's imperfections per component.
+  for (int i = 0; i < n_; ++i) {
+    const auto k = static_cast<size_t>(i);
+    f_true_(i) = axes_[k].dot(rotation_[k] ? t_human : f_human);
+  }
+  f_task_ = sensor_.read(f_true_);
   f_world_ = f_human;
   t_world_ = t_human;
   for (int i = 0; i < n_; ++i) {
     const auto k = static_cast<size_t>(i);
-    const double raw = axes_[k].dot(rotation_[k] ? t_human : f_human);
-    double f = raw + sensor_.bias;
-    if (sensor_.noise_std > 0) f += sensor_.noise_std * noise_();
-    if (sensor_.filter_tau > 0) {
-      filtered_(i) += filter_gain_ * (f - filtered_(i));  // starts at rest, like the sensor
-      f = filtered_(i);
-    }
-    if (sensor_.deadband > 0)
-      f = std::abs(f) <= sensor_.deadband ? 0.0 : f - std::copysign(sensor_.deadband, f);
-    f_task_(i) = f;
-    (rotation_[k] ? t_world_ : f_world_) += (f - raw) * axes_[k];
+    (rotation_[k] ? t_world_ : f_world_) += (f_task_(i) - f_true_(i)) * axes_[k];
   }
 }
 

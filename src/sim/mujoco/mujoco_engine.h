@@ -30,9 +30,9 @@
 
 #include <Eigen/Dense>
 
-#include "common/gaussian.h"
 #include "sim/admittance.h"
 #include "sim/engine.h"
+#include "sim/force_sensor.h"
 #include "sim/mujoco/mujoco_messages.h"
 #include "sim/mujoco/mujoco_scene.h"
 #include "sim/sim_spec.h"
@@ -127,10 +127,8 @@ class MujocoEngine : public Engine {
   Vec z_ = Vec::Zero(2);
 
   // The measured force (base frame) and its imperfections.
-  SensorSpec sensor_;
-  Gaussian noise_;          // portable: the same seed gives the same run on every platform
-  double filter_gain_ = 1;  // 1 - exp(-dt / tau), or 1 without a filter
-  Vec filtered_ = Vec::Zero(1);
+  ForceSensor sensor_;         // bias, noise (portable Gaussian), filter, deadband
+  Vec f_true_ = Vec::Zero(1);  // the human's wrench along the task axes, before the sensor
   Eigen::Vector3d f_world_ = Eigen::Vector3d::Zero(), t_world_ = Eigen::Vector3d::Zero();
   Vec f_task_ = Vec::Zero(1);  // the measured wrench in task coordinates
   Vec f_in_ = Vec::Zero(1);    // admittance input

@@ -1,0 +1,54 @@
+#include "sim/force_sensor.h"
+
+#include <cmath>
+#include <string>
+
+#include "common/error.h"
+
+namespace phrisim {
+
+namespace {
+
+void check_sensor(const SensorSpec& s) {
+  auto need = [](bool ok, const char* what) {
+    if (!ok) throw InputError(std::string("sim.sensor.") + what);
+  };
+  need(std::isfinite(s.noise_std) && s.noise_std >= 0, "noise_std: error: must be >= 0 (N)");
+  need(std::isfinite(s.bias), "bias: error: must be finite (N)");
+  need(std::isfinite(s.filter_tau) && s.filter_tau >= 0, "filter_tau: error: must be >= 0 (s)");
+  need(std::isfinite(s.deadband) && s.deadband >= 0, "deadband: error: must be >= 0 (N)");
+}
+
+const SensorSpec& checked(const SensorSpec& s) {
+  check_sensor(s);
+  return s;
+}
+
+}  // namespace
+
+ForceSensor::ForceSensor(const SensorSpec& spec, int n, double dt)
+    : spec_(checked(spec)),
+      noise_(spec.seed),
+      gain_(spec.filter_tau > 0 ? -std::expm1(-dt / spec.filter_tau) : 1.0),
+      filtered_(Vec::Zero(n)),
+      out_(Vec::Zero(n)) {}
+
+const Vec& ForceSensor::read(const Vec& truth) {
+  if (truth.size() != out_.size())
+    throw RunError("force sensor: " + std::to_string(truth.size()) + " efforts for " +
+                   std::to_string(out_.size()) + " components");
+  for (Eigen::Index i = 0; i < out_.size(); ++i) {
+    double f = truth(i) + spec_.bias;
+    if (spec_.noise_std > 0) f += spec_.noise_std * noise_();
+    if (spec_.filter_tau > 0) {
+      filtered_(i) += gain_ * (f - filtered_(i));
+      f = filtered_(i);
+    }
+    if (spec_.deadband > 0)
+      f = std::abs(f) <= spec_.deadband ? 0.0 : f - std::copysign(spec_.deadband, f);
+    out_(i) = f;
+  }
+  return out_;
+}
+
+}  // namespace phrisim
