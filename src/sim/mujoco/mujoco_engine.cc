@@ -42,6 +42,7 @@ std::string fmt_list(const Vec& x) {
 
 }  // namespace
 
+// The construction in named steps; each reads only what the steps before it set.
 MujocoEngine::MujocoEngine(std::shared_ptr<const MujocoScene> scene, const SimSetup& sc,
                            const MujocoLimits& limits)
     : scene_(std::move(scene)),
@@ -53,21 +54,39 @@ MujocoEngine::MujocoEngine(std::shared_ptr<const MujocoScene> scene, const SimSe
   install_mujoco_handlers();
   ScopedMujocoMessages route(messages_);
   n_ = sc.dof();
-  const std::vector<std::string> names = task_axis_names(sc);
+  const std::vector<int> axis_ids = parse_axes(sc);
+  if (sc.task.z0.size() != 2 * n_ || !sc.task.z0.allFinite())
+    throw InputError("task.z0: error: must be " + std::to_string(2 * n_) +
+                     " finite numbers for a " + std::to_string(n_) + "-DOF task");
+  ids_ = scene_->ids();
+  make_data();
+  read_home_pose(axis_ids);
+  // A start displaced by z0: Newton's method on the pose, then the velocity through J^-1.
+  const Vec x0 = sc.task.z0.head(n_), v0 = sc.task.z0.tail(n_);
+  if (!x0.isZero(0)) move_to_start_pose(x0);
+  if (!v0.isZero(0)) set_start_velocity(v0);
+  mj_step1(m_, d_.get());
+  read_state();
+  admittance_.reset(x0, v0);
+
+  tau_.setZero();
+  if (!check_state()) throw RunError("mujoco engine: the start state is invalid: " + failure_);
+}
+
+std::vector<int> MujocoEngine::parse_axes(const SimSetup& sc) {
   std::vector<int> index;
   axes_text_.clear();
-  for (const std::string& a : names) {
+  for (const std::string& a : task_axis_names(sc)) {
     const int i = axis_index(a);
     if (std::find(index.begin(), index.end(), i) != index.end())
       throw InputError("sim.axes: error: axis '" + a + "' appears twice");
     index.push_back(i);
     axes_text_ += (axes_text_.empty() ? "" : ", ") + a;
   }
-  if (sc.task.z0.size() != 2 * n_ || !sc.task.z0.allFinite())
-    throw InputError("task.z0: error: must be " + std::to_string(2 * n_) +
-                     " finite numbers for a " + std::to_string(n_) + "-DOF task");
-  ids_ = scene_->ids();
+  return index;
+}
 
+void MujocoEngine::make_data() {
   // The shared model stays untouched; a run with another timestep gets its own copy.
   m_ = scene_->model();
   if (m_->opt.timestep != h_) {
@@ -78,15 +97,17 @@ MujocoEngine::MujocoEngine(std::shared_ptr<const MujocoScene> scene, const SimSe
   }
   d_.reset(mj_makeData(m_));
   if (!d_) throw RunError("mujoco engine: cannot allocate mjData");
-  mjData* d = d_.get();
-  mj_resetDataKeyframe(m_, d, ids_.home_key);
+  mj_resetDataKeyframe(m_, d_.get(), ids_.home_key);
+}
 
+void MujocoEngine::read_home_pose(const std::vector<int>& axis_ids) {
   // The start pose: the keyframe's handle pose. The base frame gives the task axes.
-  mj_fwdPosition(m_, d);
+  const mjData* d = d_.get();
+  mj_fwdPosition(m_, d_.get());
   base_pos_ = Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * ids_.base_body);
   base_R_ =
       Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * ids_.base_body);
-  for (int i : index) {
+  for (int i : axis_ids) {
     axes_.push_back(base_R_.col(i % 3));
     rotation_.push_back(i >= 3);
     base_coord_.push_back(i % 3);
@@ -100,55 +121,48 @@ MujocoEngine::MujocoEngine(std::shared_ptr<const MujocoScene> scene, const SimSe
   R0_ = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat +
                                                                        9 * ids_.handle_site);
   read_state();
-  {
-    const Mat6 A = J_ * J_.transpose();
-    manip0_ = std::sqrt(std::max(A.determinant(), 0.0));
-  }
+  const Mat6 A = J_ * J_.transpose();
+  manip0_ = std::sqrt(std::max(A.determinant(), 0.0));
+}
 
-  // A start displaced by z0: Newton's method on the pose, then the velocity through J^-1.
-  const Vec x0 = sc.task.z0.head(n_), v0 = sc.task.z0.tail(n_);
-  if (!x0.isZero(0)) {
-    Eigen::Vector3d p_target;
-    Eigen::Matrix3d R_target;
-    target_pose(x0, p_target, R_target);
-    double err = 0;
-    for (int it = 0; it < 50; ++it) {
-      Vec6 e;
-      e.head<3>() = p_target - pos_;
-      e.tail<3>() = has_rotation_ ? so3::log(R_target * R_.transpose())
-                                  : so3::small_rotation(R_target * R_.transpose());
-      err = e.norm();
-      if (err < 1e-13) break;
-      const Vec6 dq = J_.fullPivLu().solve(e);
-      for (int i = 0; i < kUr5Joints; ++i) d->qpos[ids_.qpos_adr[static_cast<size_t>(i)]] += dq(i);
-      mj_fwdPosition(m_, d);
-      read_state();
-    }
-    if (!(err < 1e-9))
-      throw RunError("task.z0: the start pose " + fmt_list(x0) + " along [" + axes_text_ +
-                     "] is outside the UR5's workspace");
+void MujocoEngine::move_to_start_pose(const Vec& x0) {
+  mjData* d = d_.get();
+  Eigen::Vector3d p_target;
+  Eigen::Matrix3d R_target;
+  target_pose(x0, p_target, R_target);
+  double err = 0;
+  for (int it = 0; it < 50; ++it) {
+    Vec6 e;
+    e.head<3>() = p_target - pos_;
+    e.tail<3>() = has_rotation_ ? so3::log(R_target * R_.transpose())
+                                : so3::small_rotation(R_target * R_.transpose());
+    err = e.norm();
+    if (err < 1e-13) break;
+    const Vec6 dq = J_.fullPivLu().solve(e);
+    for (int i = 0; i < kUr5Joints; ++i) d->qpos[ids_.qpos_adr[static_cast<size_t>(i)]] += dq(i);
+    mj_fwdPosition(m_, d);
+    read_state();
   }
-  if (!v0.isZero(0)) {
-    Vec6 tw = Vec6::Zero();
-    const Eigen::Vector3d phi_b = base_R_.transpose() * so3::log(R_ * R0_.transpose());
-    Eigen::Vector3d phidot_b = Eigen::Vector3d::Zero();
-    for (int i = 0; i < n_; ++i) {
-      const auto k = static_cast<size_t>(i);
-      if (rotation_[k])
-        phidot_b(base_coord_[k]) += v0(i);
-      else
-        tw.head<3>() += v0(i) * axes_[k];
-    }
-    if (has_rotation_) tw.tail<3>() = base_R_ * (so3::left_jacobian(phi_b) * phidot_b);
-    const Vec6 qd = J_.fullPivLu().solve(tw);
-    for (int i = 0; i < kUr5Joints; ++i) d->qvel[ids_.dof_adr[static_cast<size_t>(i)]] = qd(i);
-  }
-  mj_step1(m_, d);
-  read_state();
-  admittance_.reset(x0, v0);
+  if (!(err < 1e-9))
+    throw RunError("task.z0: the start pose " + fmt_list(x0) + " along [" + axes_text_ +
+                   "] is outside the UR5's workspace");
+}
 
-  tau_.setZero();
-  if (!check_state()) throw RunError("mujoco engine: the start state is invalid: " + failure_);
+void MujocoEngine::set_start_velocity(const Vec& v0) {
+  // The task rates: linear velocity along the position axes, dphi/dt = J_l(phi)^-1 omega.
+  Vec6 tw = Vec6::Zero();
+  const Eigen::Vector3d phi_b = base_R_.transpose() * so3::log(R_ * R0_.transpose());
+  Eigen::Vector3d phidot_b = Eigen::Vector3d::Zero();
+  for (int i = 0; i < n_; ++i) {
+    const auto k = static_cast<size_t>(i);
+    if (rotation_[k])
+      phidot_b(base_coord_[k]) += v0(i);
+    else
+      tw.head<3>() += v0(i) * axes_[k];
+  }
+  if (has_rotation_) tw.tail<3>() = base_R_ * (so3::left_jacobian(phi_b) * phidot_b);
+  const Vec6 qd = J_.fullPivLu().solve(tw);
+  for (int i = 0; i < kUr5Joints; ++i) d_->qvel[ids_.dof_adr[static_cast<size_t>(i)]] = qd(i);
 }
 
 void MujocoEngine::target_pose(const Vec& x, Eigen::Vector3d& p, Eigen::Matrix3d& R) const {

@@ -90,9 +90,15 @@ class MujocoEngine : public Engine {
   long steps() const { return steps_; }
 
  private:
-  void read_state();   // kinematics at the current state (after mj_step1)
-  void read_force();   // the sensor's reading (after mj_step2)
-  bool check_state();  // limits, NaN, MuJoCo warnings
+  // The constructor's steps, in order.
+  std::vector<int> parse_axes(const SimSetup& sc);        // ids in [x y z rx ry rz]; axes_text_
+  void make_data();                                       // model (with sim.dt), mjData at "home"
+  void read_home_pose(const std::vector<int>& axis_ids);  // base frame, task axes, p0, R0
+  void move_to_start_pose(const Vec& x0);  // Newton's method on the pose (RunError if out)
+  void set_start_velocity(const Vec& v0);  // joint velocities giving the task rates v0
+  void read_state();                       // kinematics at the current state (after mj_step1)
+  void read_force();                       // the sensor's reading (after mj_step2)
+  bool check_state();                      // limits, NaN, MuJoCo warnings
   bool fail(std::string reason);
   // The Cartesian target for task coordinates x (n): position and orientation.
   void target_pose(const Vec& x, Eigen::Vector3d& p, Eigen::Matrix3d& R) const;
