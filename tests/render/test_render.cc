@@ -2,12 +2,14 @@
 #include <dlfcn.h>
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
+#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
+#include "cart_recording.h"
 #include "common/error.h"
 #include "decode.h"
 #include "render/gl_context.h"
@@ -47,58 +49,11 @@ fs::path temp_dir() {
   return d;
 }
 
-// The cart scene with a yellow beacon on a post (its highest object): shows frames are upright.
-const fs::path kBeaconScene = fs::path(PHRISIM_TEST_DATA_DIR) / "render" / "cart_with_beacon.xml";
-
-// 1-DOF paper plant, references 1 and 0.5 m, 1 s.
-Scenario cart_scenario(double duration = 1.0) {
-  Scenario sc;
-  sc.plant.M = Mat::Constant(1, 1, 10);
-  sc.plant.D = Mat::Constant(1, 1, 25);
-  sc.plant.K = Mat::Zero(1, 1);
-  sc.task.z0 = Vec::Zero(2);
-  sc.task.ref_h = (Vec(2) << 1.0, 0.0).finished();
-  sc.task.ref_r = (Vec(2) << 0.5, 0.0).finished();
-  sc.sim.engine = "linear";
-  sc.sim.duration = duration;
-  return sc;
-}
-
-VideoSpec small_spec() {
-  VideoSpec v;
-  v.enabled = true;
-  v.width = 240;
-  v.height = 180;
-  v.fps = 30;
-  v.camera = "side";
-  // Arrows under 1 cm, so not drawn, unless a test wants them.
-  v.force_scale = 1e6;
-  return v;
-}
-
-Sample cart_sample(double t, double x, double force) {
-  Sample s;
-  s.t = t;
-  s.z = (Vec(2) << x, 0.0).finished();
-  s.u_h = Vec::Constant(1, force);
-  s.f_meas = s.u_h;
-  s.u_r = Vec::Constant(1, -0.5 * force);
-  s.alpha = 0.5;
-  return s;
-}
-
-// Records the cart moving from 0 to `travel` m along the rail over the video.
-void record_cart(const fs::path& out, double travel, const VideoSpec& spec = small_spec(),
-                 const fs::path& snapshot = {}, double snapshot_t = 0) {
-  const Scenario sc = cart_scenario();
-  VideoRecorder rec(spec, sc, out, (Vec(2) << 0.75, 0.0).finished(),
-                    RecorderOptions{kBeaconScene, 0});
-  if (!snapshot.empty()) rec.set_snapshot(snapshot_t, snapshot);
-  for (double t : VideoRecorder::frame_times(sc.sim.duration, spec.fps)) {
-    rec.add_frame(cart_sample(t, travel * t / sc.sim.duration, 20.0 * (1.0 - t)));
-  }
-  rec.finish();
-}
+using test::cart_sample;
+using test::cart_scenario;
+using test::kBeaconScene;
+using test::record_cart;
+using test::small_spec;
 
 // Pixels of the scene's yellow beacon (emissive 1, 0.9, 0): mean row and count.
 std::pair<double, int> beacon_rows(const RgbImage& img) {
@@ -504,20 +459,57 @@ TEST(VideoRecorder, OsmesaPathNeverLoadsLibEgl) {
   fs::remove_all(dir);
 }
 
-TEST(VideoRecorder, EglBackendRendersTheSameScene) {
-  if (gl_loader_backend() == "osmesa") {
-    GTEST_SKIP() << "MuJoCo's GL loader is bound to OSMesa in this process (run under ctest)";
-  }
+// Runs the render_cart_frame helper: the cart recording's frame at time t from `backend`,
+// written to `png` in a child process. Returns its exit status (77: the backend is not there).
+int render_cart_frame(const std::string& backend, double t, const fs::path& png) {
+  const std::string cmd = std::string("'") + PHRISIM_RENDER_CART_FRAME + "' " + backend + " " +
+                          std::to_string(t) + " '" + png.string() + "'";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// The EGL backend renders the frame OSMesa renders. The OSMesa frame comes from a child
+// process (OSMesa and EGL cannot share one: MuJoCo binds its GL loader once); the EGL frame
+// from this process when its loader is still free (with the video's checks), else from a
+// child too. Skipped only when EGL cannot make a context on this machine.
+TEST(VideoRecorder, EglBackendRendersTheFrameOsmesaRenders) {
   const fs::path dir = temp_dir();
-  VideoSpec spec = small_spec();
-  spec.backend = "egl";
-  record_cart(dir / "egl.mp4", 1.0, spec);
-  const DecodedVideo v = decode_file(dir / "egl.mp4");
-  EXPECT_EQ(v.frames.size(), 30u);
-  EXPECT_GT(test::variance(v.frames.front()), 100.0);
-  const auto [row, count] = beacon_rows(v.frames.front());
-  ASSERT_GE(count, 5);
-  EXPECT_LT(row, v.height / 2.0);
+  const double t = 0.5;  // the cart half way along the rail
+  ASSERT_EQ(render_cart_frame("osmesa", t, dir / "osmesa.png"), 0);
+  ASSERT_EQ(render_cart_frame("osmesa", 0.0, dir / "osmesa_start.png"), 0);
+  if (gl_loader_backend() != "osmesa") {
+    try {
+      make_gl_context("egl", 240, 180);
+    } catch (const RunError& e) {
+      GTEST_SKIP() << "EGL cannot make a context on this machine: " << e.what();
+    }
+    VideoSpec spec = small_spec();
+    spec.backend = "egl";
+    record_cart(dir / "egl.mp4", 1.0, spec, dir / "egl.png", t);
+    const DecodedVideo v = decode_file(dir / "egl.mp4");
+    EXPECT_EQ(v.frames.size(), 30u);
+    const auto [row, count] = beacon_rows(v.frames.front());
+    ASSERT_GE(count, 5);
+    EXPECT_LT(row, v.height / 2.0);
+  } else {
+    const int rc = render_cart_frame("egl", t, dir / "egl.png");
+    if (rc == 77) GTEST_SKIP() << "EGL cannot make a context on this machine (see stderr)";
+    ASSERT_EQ(rc, 0);
+  }
+  const RgbImage egl = decode_file(dir / "egl.png").frames.at(0);
+  const RgbImage osmesa = decode_file(dir / "osmesa.png").frames.at(0);
+  const RgbImage start = decode_file(dir / "osmesa_start.png").frames.at(0);
+  ASSERT_EQ(egl.width, osmesa.width);
+  ASSERT_EQ(egl.height, osmesa.height);
+  EXPECT_GT(test::variance(egl), 100.0);
+  const double same = mean_abs_diff(egl, osmesa), moved = mean_abs_diff(egl, start);
+  std::printf("mean |EGL - OSMesa| = %.4f at t = %.1f s, %.4f against t = 0\n", same, t, moved);
+  // Mesa's EGL and OSMesa gave the same pixels (0.0) where this was written; 0.25 of 255
+  // leaves room for another driver's rounding.
+  const double bound = 0.25;
+  EXPECT_LT(same, bound);
+  // The bound sees a wrong frame: the cart 0.5 m back differs by some 2.2.
+  EXPECT_GT(moved, 4 * bound);
   fs::remove_all(dir);
 }
 
