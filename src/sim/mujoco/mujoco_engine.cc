@@ -5,6 +5,8 @@
 
 #include "common/error.h"
 #include "common/numfmt.h"
+#include "sim/mujoco/human_wrench.h"
+#include "sim/so3.h"
 
 namespace phrisim {
 
@@ -38,88 +40,53 @@ std::string fmt_list(const Vec& x) {
   return t + "]";
 }
 
-Eigen::Matrix3d hat(const Eigen::Vector3d& w) {
-  Eigen::Matrix3d W;
-  W << 0, -w(2), w(1), w(2), 0, -w(0), -w(1), w(0), 0;
-  return W;
-}
-
-// SO(3) exponential and logarithm (rotation vectors), and the left Jacobian J_l(phi) with
-// d/dt Exp(phi) = hat(J_l(phi) dphi/dt) Exp(phi), and its inverse. Series below 1e-4 rad,
-// where the closed forms lose digits.
-Eigen::Matrix3d exp_so3(const Eigen::Vector3d& phi) {
-  const double th = phi.norm();
-  if (th == 0.0) return Eigen::Matrix3d::Identity();
-  return Eigen::AngleAxisd(th, phi / th).toRotationMatrix();
-}
-
-Eigen::Vector3d log_so3(const Eigen::Matrix3d& R) {
-  const Eigen::AngleAxisd aa(R);
-  return aa.angle() * aa.axis();
-}
-
-Eigen::Matrix3d left_jacobian(const Eigen::Vector3d& phi) {
-  const double th = phi.norm(), t2 = th * th;
-  const double a = th < 1e-4 ? 0.5 - t2 / 24 : (1 - std::cos(th)) / t2;
-  const double b = th < 1e-4 ? 1.0 / 6 - t2 / 120 : (th - std::sin(th)) / (t2 * th);
-  const Eigen::Matrix3d P = hat(phi);
-  return Eigen::Matrix3d::Identity() + a * P + b * P * P;
-}
-
-Eigen::Matrix3d left_jacobian_inverse(const Eigen::Vector3d& phi) {
-  const double th = phi.norm(), t2 = th * th;
-  const double c = th < 1e-4 ? 1.0 / 12 + t2 / 720
-                             : (1 - 0.5 * th * std::cos(0.5 * th) / std::sin(0.5 * th)) / t2;
-  const Eigen::Matrix3d P = hat(phi);
-  return Eigen::Matrix3d::Identity() - 0.5 * P + c * P * P;
-}
-
-// Rotation vector of R for small angles: vee(R - R')/2 = sin(theta) * axis. phrisim holds the
-// orientation within milliradians, where this differs from theta * axis by theta^3 / 6.
-Eigen::Vector3d small_rotation(const Eigen::Matrix3d& R) {
-  return 0.5 * Eigen::Vector3d(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
-}
-
-void check_sensor(const SensorSpec& s) {
-  auto need = [](bool ok, const char* what) {
-    if (!ok) throw InputError(std::string("sim.sensor.") + what);
-  };
-  need(std::isfinite(s.noise_std) && s.noise_std >= 0, "noise_std: error: must be >= 0 (N)");
-  need(std::isfinite(s.bias), "bias: error: must be finite (N)");
-  need(std::isfinite(s.filter_tau) && s.filter_tau >= 0, "filter_tau: error: must be >= 0 (s)");
-  need(std::isfinite(s.deadband) && s.deadband >= 0, "deadband: error: must be >= 0 (N)");
-}
-
 }  // namespace
 
+// The construction in named steps; each reads only what the steps before it set.
 MujocoEngine::MujocoEngine(std::shared_ptr<const MujocoScene> scene, const SimSetup& sc,
                            const MujocoLimits& limits)
     : scene_(std::move(scene)),
       limits_(limits),
       admittance_(sc.plant.M, sc.plant.D, sc.plant.K, sc.sim.dt),
       h_(sc.sim.dt),
-      sensor_(sc.sim.sensor),
-      noise_(sc.sim.sensor.seed) {
+      sensor_(sc.sim.sensor, sc.dof(), sc.sim.dt) {
   if (!scene_) throw RunError("mujoco engine: no scene");
   install_mujoco_handlers();
   ScopedMujocoMessages route(messages_);
-  check_sensor(sensor_);
   n_ = sc.dof();
-  const std::vector<std::string> names = task_axis_names(sc);
+  const std::vector<int> axis_ids = parse_axes(sc);
+  if (sc.task.z0.size() != 2 * n_ || !sc.task.z0.allFinite())
+    throw InputError("task.z0: error: must be " + std::to_string(2 * n_) +
+                     " finite numbers for a " + std::to_string(n_) + "-DOF task");
+  ids_ = scene_->ids();
+  make_data();
+  read_home_pose(axis_ids);
+  // A start displaced by z0: Newton's method on the pose, then the velocity through J^-1.
+  const Vec x0 = sc.task.z0.head(n_), v0 = sc.task.z0.tail(n_);
+  if (!x0.isZero(0)) move_to_start_pose(x0);
+  if (!v0.isZero(0)) set_start_velocity(v0);
+  mj_step1(m_, d_.get());
+  read_state();
+  admittance_.reset(x0, v0);
+
+  tau_.setZero();
+  if (!check_state()) throw RunError("mujoco engine: the start state is invalid: " + failure_);
+}
+
+std::vector<int> MujocoEngine::parse_axes(const SimSetup& sc) {
   std::vector<int> index;
   axes_text_.clear();
-  for (const std::string& a : names) {
+  for (const std::string& a : task_axis_names(sc)) {
     const int i = axis_index(a);
     if (std::find(index.begin(), index.end(), i) != index.end())
       throw InputError("sim.axes: error: axis '" + a + "' appears twice");
     index.push_back(i);
     axes_text_ += (axes_text_.empty() ? "" : ", ") + a;
   }
-  if (sc.task.z0.size() != 2 * n_ || !sc.task.z0.allFinite())
-    throw InputError("task.z0: error: must be " + std::to_string(2 * n_) +
-                     " finite numbers for a " + std::to_string(n_) + "-DOF task");
-  ids_ = scene_->ids();
+  return index;
+}
 
+void MujocoEngine::make_data() {
   // The shared model stays untouched; a run with another timestep gets its own copy.
   m_ = scene_->model();
   if (m_->opt.timestep != h_) {
@@ -130,21 +97,23 @@ MujocoEngine::MujocoEngine(std::shared_ptr<const MujocoScene> scene, const SimSe
   }
   d_.reset(mj_makeData(m_));
   if (!d_) throw RunError("mujoco engine: cannot allocate mjData");
-  mjData* d = d_.get();
-  mj_resetDataKeyframe(m_, d, ids_.home_key);
+  mj_resetDataKeyframe(m_, d_.get(), ids_.home_key);
+}
 
+void MujocoEngine::read_home_pose(const std::vector<int>& axis_ids) {
   // The start pose: the keyframe's handle pose. The base frame gives the task axes.
-  mj_fwdPosition(m_, d);
+  const mjData* d = d_.get();
+  mj_fwdPosition(m_, d_.get());
   base_pos_ = Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * ids_.base_body);
   base_R_ =
       Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * ids_.base_body);
-  for (int i : index) {
+  for (int i : axis_ids) {
     axes_.push_back(base_R_.col(i % 3));
     rotation_.push_back(i >= 3);
     base_coord_.push_back(i % 3);
     has_rotation_ = has_rotation_ || i >= 3;
   }
-  filtered_ = Vec::Zero(n_);
+  f_true_ = Vec::Zero(n_);
   f_task_ = Vec::Zero(n_);
   f_in_ = Vec::Zero(n_);
   z_ = Vec::Zero(2 * n_);
@@ -152,56 +121,48 @@ MujocoEngine::MujocoEngine(std::shared_ptr<const MujocoScene> scene, const SimSe
   R0_ = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat +
                                                                        9 * ids_.handle_site);
   read_state();
-  {
-    const Mat6 A = J_ * J_.transpose();
-    manip0_ = std::sqrt(std::max(A.determinant(), 0.0));
-  }
+  const Mat6 A = J_ * J_.transpose();
+  manip0_ = std::sqrt(std::max(A.determinant(), 0.0));
+}
 
-  // A start displaced by z0: Newton's method on the pose, then the velocity through J^-1.
-  const Vec x0 = sc.task.z0.head(n_), v0 = sc.task.z0.tail(n_);
-  if (!x0.isZero(0)) {
-    Eigen::Vector3d p_target;
-    Eigen::Matrix3d R_target;
-    target_pose(x0, p_target, R_target);
-    double err = 0;
-    for (int it = 0; it < 50; ++it) {
-      Vec6 e;
-      e.head<3>() = p_target - pos_;
-      e.tail<3>() = has_rotation_ ? log_so3(R_target * R_.transpose())
-                                  : small_rotation(R_target * R_.transpose());
-      err = e.norm();
-      if (err < 1e-13) break;
-      const Vec6 dq = J_.fullPivLu().solve(e);
-      for (int i = 0; i < kUr5Joints; ++i) d->qpos[ids_.qpos_adr[static_cast<size_t>(i)]] += dq(i);
-      mj_fwdPosition(m_, d);
-      read_state();
-    }
-    if (!(err < 1e-9))
-      throw RunError("task.z0: the start pose " + fmt_list(x0) + " along [" + axes_text_ +
-                     "] is outside the UR5's workspace");
+void MujocoEngine::move_to_start_pose(const Vec& x0) {
+  mjData* d = d_.get();
+  Eigen::Vector3d p_target;
+  Eigen::Matrix3d R_target;
+  target_pose(x0, p_target, R_target);
+  double err = 0;
+  for (int it = 0; it < 50; ++it) {
+    Vec6 e;
+    e.head<3>() = p_target - pos_;
+    e.tail<3>() = has_rotation_ ? so3::log(R_target * R_.transpose())
+                                : so3::small_rotation(R_target * R_.transpose());
+    err = e.norm();
+    if (err < 1e-13) break;
+    const Vec6 dq = J_.fullPivLu().solve(e);
+    for (int i = 0; i < kUr5Joints; ++i) d->qpos[ids_.qpos_adr[static_cast<size_t>(i)]] += dq(i);
+    mj_fwdPosition(m_, d);
+    read_state();
   }
-  if (!v0.isZero(0)) {
-    Vec6 tw = Vec6::Zero();
-    const Eigen::Vector3d phi_b = base_R_.transpose() * log_so3(R_ * R0_.transpose());
-    Eigen::Vector3d phidot_b = Eigen::Vector3d::Zero();
-    for (int i = 0; i < n_; ++i) {
-      const auto k = static_cast<size_t>(i);
-      if (rotation_[k])
-        phidot_b(base_coord_[k]) += v0(i);
-      else
-        tw.head<3>() += v0(i) * axes_[k];
-    }
-    if (has_rotation_) tw.tail<3>() = base_R_ * (left_jacobian(phi_b) * phidot_b);
-    const Vec6 qd = J_.fullPivLu().solve(tw);
-    for (int i = 0; i < kUr5Joints; ++i) d->qvel[ids_.dof_adr[static_cast<size_t>(i)]] = qd(i);
-  }
-  mj_step1(m_, d);
-  read_state();
-  admittance_.reset(x0, v0);
+  if (!(err < 1e-9))
+    throw RunError("task.z0: the start pose " + fmt_list(x0) + " along [" + axes_text_ +
+                   "] is outside the UR5's workspace");
+}
 
-  filter_gain_ = sensor_.filter_tau > 0 ? -std::expm1(-h_ / sensor_.filter_tau) : 1.0;
-  tau_.setZero();
-  if (!check_state()) throw RunError("mujoco engine: the start state is invalid: " + failure_);
+void MujocoEngine::set_start_velocity(const Vec& v0) {
+  // The task rates: linear velocity along the position axes, dphi/dt = J_l(phi)^-1 omega.
+  Vec6 tw = Vec6::Zero();
+  const Eigen::Vector3d phi_b = base_R_.transpose() * so3::log(R_ * R0_.transpose());
+  Eigen::Vector3d phidot_b = Eigen::Vector3d::Zero();
+  for (int i = 0; i < n_; ++i) {
+    const auto k = static_cast<size_t>(i);
+    if (rotation_[k])
+      phidot_b(base_coord_[k]) += v0(i);
+    else
+      tw.head<3>() += v0(i) * axes_[k];
+  }
+  if (has_rotation_) tw.tail<3>() = base_R_ * (so3::left_jacobian(phi_b) * phidot_b);
+  const Vec6 qd = J_.fullPivLu().solve(tw);
+  for (int i = 0; i < kUr5Joints; ++i) d_->qvel[ids_.dof_adr[static_cast<size_t>(i)]] = qd(i);
 }
 
 void MujocoEngine::target_pose(const Vec& x, Eigen::Vector3d& p, Eigen::Matrix3d& R) const {
@@ -214,7 +175,7 @@ void MujocoEngine::target_pose(const Vec& x, Eigen::Vector3d& p, Eigen::Matrix3d
     else
       p += x(i) * axes_[k];
   }
-  R = has_rotation_ ? Eigen::Matrix3d(exp_so3(phi) * R0_) : R0_;
+  R = has_rotation_ ? Eigen::Matrix3d(so3::exp(phi) * R0_) : R0_;
 }
 
 void MujocoEngine::read_state() {
@@ -235,8 +196,8 @@ void MujocoEngine::read_state() {
   omega_ = J_.bottomRows<3>() * qd_;
   Eigen::Vector3d phi_b = Eigen::Vector3d::Zero(), phidot_b = Eigen::Vector3d::Zero();
   if (has_rotation_) {
-    phi_b = base_R_.transpose() * log_so3(R_ * R0_.transpose());
-    phidot_b = left_jacobian_inverse(phi_b) * (base_R_.transpose() * omega_);
+    phi_b = base_R_.transpose() * so3::log(R_ * R0_.transpose());
+    phidot_b = so3::left_jacobian_inverse(phi_b) * (base_R_.transpose() * omega_);
   }
   const Eigen::Vector3d dp = pos_ - p0_;
   for (int i = 0; i < n_; ++i) {
@@ -252,51 +213,22 @@ void MujocoEngine::read_state() {
 }
 
 void MujocoEngine::read_force() {
-  const mjData* d = d_.get();
-  // The sensor gives the force of the wrist on the handle in the site frame; the handle's own
-  // weight and inertia are removed with its acceleration (MuJoCo's cacc carries -gravity), so
-  // what remains is the human's force: m (a - g) = F_wrist + F_human.
-  const Eigen::Vector3d f_site(d->sensordata + ids_.force_adr);
-  const Eigen::Vector3d f_wrist = R_ * f_site;  // R_ is still the orientation the sensor used
-  // The handle's acceleration from MuJoCo's com-based cacc/cvel (what mj_objectAcceleration
-  // computes, without its cost in MuJoCo 2.2): a = a_c + alpha x r + omega x (v_c + omega x r).
-  const int b = ids_.handle_body;
-  const Eigen::Vector3d r = pos_ - Eigen::Vector3d(d->subtree_com + 3 * m_->body_rootid[b]);
-  const Eigen::Vector3d omega(d->cvel + 6 * b), v_c(d->cvel + 6 * b + 3);
-  const Eigen::Vector3d alpha(d->cacc + 6 * b), a_c(d->cacc + 6 * b + 3);
-  const Eigen::Vector3d acc = a_c + alpha.cross(r) + omega.cross(v_c + omega.cross(r));
-  const Eigen::Vector3d f_human = ids_.handle_mass * acc - f_wrist;
-  if (arm_mass_ > 0)
-    acc_ = acc + Eigen::Vector3d(m_->opt.gravity[0], m_->opt.gravity[1],
-                                 m_->opt.gravity[2]);  // cacc carries -g
-  // The torque likewise, about the site (= the centre of mass): I alpha + omega x I omega =
-  // T_wrist + T_human, with the handle's inertia in the world frame.
-  Eigen::Vector3d t_human = Eigen::Vector3d::Zero();
-  if (has_rotation_) {
-    const Eigen::Vector3d t_wrist = R_ * Eigen::Vector3d(d->sensordata + ids_.torque_adr);
-    const Eigen::Matrix3d Ri =
-        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->ximat + 9 * b);
-    const Eigen::Matrix3d I_w =
-        Ri * Eigen::Vector3d(m_->body_inertia + 3 * b).asDiagonal() * Ri.transpose();
-    t_human = I_w * alpha + omega.cross(I_w * omega) - t_wrist;
-  }
+  const HandleWrench w = human_wrench(*m_, *d_, ids_);
+  const Eigen::Vector3d& f_human = w.force;
+  const Eigen::Vector3d t_human = has_rotation_ ? w.torque : Eigen::Vector3d::Zero();
+  acc_ = w.acceleration;  // read only with an arm mass
 
   // The reading in task coordinates, with the sensor's imperfections per component.
+  for (int i = 0; i < n_; ++i) {
+    const auto k = static_cast<size_t>(i);
+    f_true_(i) = axes_[k].dot(rotation_[k] ? t_human : f_human);
+  }
+  f_task_ = sensor_.read(f_true_);
   f_world_ = f_human;
   t_world_ = t_human;
   for (int i = 0; i < n_; ++i) {
     const auto k = static_cast<size_t>(i);
-    const double raw = axes_[k].dot(rotation_[k] ? t_human : f_human);
-    double f = raw + sensor_.bias;
-    if (sensor_.noise_std > 0) f += sensor_.noise_std * noise_();
-    if (sensor_.filter_tau > 0) {
-      filtered_(i) += filter_gain_ * (f - filtered_(i));  // starts at rest, like the sensor
-      f = filtered_(i);
-    }
-    if (sensor_.deadband > 0)
-      f = std::abs(f) <= sensor_.deadband ? 0.0 : f - std::copysign(sensor_.deadband, f);
-    f_task_(i) = f;
-    (rotation_[k] ? t_world_ : f_world_) += (f - raw) * axes_[k];
+    (rotation_[k] ? t_world_ : f_world_) += (f_task_(i) - f_true_(i)) * axes_[k];
   }
 }
 
@@ -361,7 +293,7 @@ bool MujocoEngine::step(const Vec& u_h, const Vec& u_r) {
     target_pose(s.head(n_), p_target, R_target);
     Vec6 e;
     e.head<3>() = p_target - pos_;
-    e.tail<3>() = small_rotation(R_target * R_.transpose());
+    e.tail<3>() = so3::small_rotation(R_target * R_.transpose());
     // 4. Joint velocity reference through the damped pseudo-inverse J'(JJ' + lambda^2 I)^-1.
     Mat6 A = J_ * J_.transpose();
     A.diagonal().array() += limits_.damping_lambda * limits_.damping_lambda;
@@ -399,7 +331,7 @@ bool MujocoEngine::step(const Vec& u_h, const Vec& u_r) {
     const double pos_err = (p_target - pos_).norm();
     if (pos_err > limits_.max_position_error)
       return fail("lost track of the reference: position error " + fmt_double(pos_err) + " m");
-    const double rot_err = small_rotation(R_target * R_.transpose()).norm();
+    const double rot_err = so3::small_rotation(R_target * R_.transpose()).norm();
     if (rot_err > limits_.max_orientation_error)
       return fail("lost the orientation: error " + fmt_double(rot_err) + " rad");
     return true;
