@@ -5,6 +5,7 @@
 // dense sweep of a closed-form transfer function.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <memory>
@@ -476,6 +477,61 @@ TEST(Tank, TheRobotsEffortRaisesTheBoundary) {
         "(K_r %g %g)\n",
         type, with, damper_only, without, robot.K_r(0, 0), robot.K_r(0, 1));
   }
+}
+
+Outcome run_file(const std::string& rel) {
+  const LoadedScenario l = load_scenario(std::string(PHRISIM_SOURCE_DIR) + "/" + rel);
+  Outcome r;
+  const PointOutcome o = simulate_point(l.points.at(0), RunOptions{},
+                                        [&](const TrajectoryColumns& c) {
+                                          r.table = std::make_unique<TrajectoryTable>(c);
+                                          return std::make_unique<Forward>(r.table.get());
+                                        },
+                                        {});
+  r.summary = o.summary;
+  return r;
+}
+
+// Gain changes draw from the tank (docs/safety.md, "Gain changes: pumping"): the stiffening
+// human of scenarios/safety/pumping.yaml is below its own limit for every frozen robot gain of
+// the schedule, and for no robot effort at all (what an empty tank leaves), yet the robot's
+// alpha switching at about twice the loop's mode makes the robot side active at the human port
+// (E_obs < 0) and the run diverges; with the tank it stays bounded for the whole 40 s.
+TEST(Tank, BoundsTheRobotsGainPumping) {
+  const double s_final = 24.8;
+  for (const char* alpha : {"controller.alpha=0.05", "controller.alpha=0.999"}) {
+    const Scenario sc =
+        load_scenario(std::string(PHRISIM_SOURCE_DIR) + "/scenarios/safety/pumping.yaml", {alpha})
+            .points.at(0)
+            .scenario;
+    const Game g = scenario_game(sc);
+    const ControllerGains robot = solve_scenario_gains(sc, g);
+    const Human human(sc.human, g, robot, sc.sim.dt);
+    SampledLoop L = scenario_sampled_loop(sc, robot.K_r, human);
+    EXPECT_GT(stable_up_to(L), s_final) << alpha;
+    L.K_r.setZero();
+    EXPECT_GT(stable_up_to(L), s_final) << alpha << ", K_r = 0";
+  }
+  const Outcome off = run_file("scenarios/safety/pumping.yaml");
+  const Outcome on = run_file("scenarios/safety/pumping_tank.yaml");
+  EXPECT_EQ(off.summary["status"], "diverged");
+  EXPECT_LT(off.summary["energy"]["E_obs_min"].get<double>(), -1.0);
+  ASSERT_EQ(on.summary["status"], "ok");
+  EXPECT_EQ(on.summary["t_end"].get<double>(), 40.0);
+  const auto& t = on.col("t");
+  EXPECT_NEAR(t.back(), 40.0, 1e-9);
+  const auto& T = on.col("E_tank");
+  for (double x : T) ASSERT_GE(x, 0.01);
+  // Bounded: the speed of the last 20 s no larger than that of the first 20 s (no growth).
+  double early = 0, late = 0;
+  const auto& v = on.col("v_1");
+  for (size_t i = 0; i < v.size(); ++i) {
+    double& m = t[i] < 20 ? early : late;
+    m = std::max(m, std::abs(v[i]));
+  }
+  EXPECT_LT(late, early);
+  EXPECT_LT(late, 2.0);
+  EXPECT_GT(on.summary["energy"]["tank_limited_steps"].get<long>(), 0);
 }
 
 TEST(PositiveReal, MatchesADenseSweepOfTheClosedForm) {
