@@ -4,7 +4,8 @@
 For each controller (CGT, LQR, NCGT): the simulated points of map_<c>.yaml (human.gain_scale
 x human.delay, 20 s each; ok or diverged) with the analytic boundary max_gain_scale of
 `phrisim stability` drawn over them on a dense delay grid; and the stiffening human without
-and with the energy tank.
+and with the energy tank, and the robot's alpha switching pumping it (pumping.yaml) without
+and with the tank.
 
     scripts/plot_safety.py [--phrisim build/phrisim] [--results DIR] [-o OUT_DIR]
 
@@ -83,24 +84,30 @@ def main():
     axes[0].legend(loc="upper right", fontsize=8)
     save(fig, out, "stability_map")
 
-    fig, ax = plt.subplots(1, 2, figsize=(11, 4))
-    for i, name in enumerate(["stiffening", "stiffening_tank"]):
-        folder = os.path.join(a.results, name)
-        phrisim_run(a.phrisim, os.path.join(SCEN, f"{name}.yaml"), folder)
-        tr = read_columns(os.path.join(folder, "trajectory.csv"))
-        with open(os.path.join(folder, "summary.json")) as f:
-            s = json.load(f)
-        print(f"== {name}: {s['status']} t_diverged {s.get('t_diverged')} energy {s['energy']}")
-        ax[0].semilogy(tr["t"], [abs(x) + 1e-12 for x in tr["x_1"]], color=COLOURS[i],
-                       label=name.replace("_", " + "))
-        if "E_tank" in tr:
-            ax[1].plot(tr["t"], tr["E_tank"], color=COLOURS[i], label="E_tank (J)")
-    ax[0].set_xlabel("t (s)")
-    ax[0].set_ylabel("|x| (m)")
-    ax[0].legend()
-    ax[1].set_xlabel("t (s)")
-    ax[1].set_ylabel("tank energy (J)")
-    ax[1].legend()
+    # Top: the stiffening human (fixed robot gains); bottom: the robot's gains pumping it.
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7.5))
+    rows = [(["stiffening", "stiffening_tank"], "x_1", "|x| (m)"),
+            (["pumping", "pumping_tank"], "v_1", "|v| (m/s)")]
+    for ax, (names, col, label) in zip(axes, rows):
+        for i, name in enumerate(names):
+            folder = os.path.join(a.results, name)
+            phrisim_run(a.phrisim, os.path.join(SCEN, f"{name}.yaml"), folder)
+            tr = read_columns(os.path.join(folder, "trajectory.csv"))
+            with open(os.path.join(folder, "summary.json")) as f:
+                s = json.load(f)
+            print(f"== {name}: {s['status']} t_diverged {s.get('t_diverged')} "
+                  f"energy {s['energy']}")
+            ax[0].semilogy(tr["t"], [abs(x) + 1e-12 for x in tr[col]], color=COLOURS[i],
+                           label=name.replace("_", " + "))
+            if "E_tank" in tr:
+                ax[1].plot(tr["t"], tr["E_tank"], color=COLOURS[i],
+                           label=f"E_tank (J), {name.split('_')[0]}")
+        ax[0].set_xlabel("t (s)")
+        ax[0].set_ylabel(label)
+        ax[0].legend()
+        ax[1].set_xlabel("t (s)")
+        ax[1].set_ylabel("tank energy (J)")
+        ax[1].legend()
     save(fig, out, "stiffening")
 
 
