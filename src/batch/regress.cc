@@ -149,12 +149,31 @@ std::string golden_text(const json& g) {
   return s + "\n}\n";
 }
 
+// The resolved scenario's hash without where the checkout is: the absolute paths the loader
+// resolves (the IOC fit, table references) become relative to the scenario file, so a golden
+// made in one clone matches in another. The resume records keep the exact hash.
+std::string location_free_hash(const LoadedScenario& file, const ScenarioPoint& p) {
+  std::string yaml = p.resolved_yaml();
+  std::vector<std::string> paths = {p.scenario.human.fit};
+  for (const auto* r : {&p.scenario.task.ref_h_traj, &p.scenario.task.ref_r_traj})
+    if (r->has_value()) paths.push_back((*r)->file);
+  const fs::path base = fs::absolute(file.path).parent_path();
+  for (const std::string& path : paths) {
+    if (path.empty() || !fs::path(path).is_absolute()) continue;
+    const std::string rel = fs::path(path).lexically_relative(base).generic_string();
+    for (size_t at = yaml.find(path); at != std::string::npos;
+         at = yaml.find(path, at + rel.size()))
+      yaml.replace(at, path.size(), rel);
+  }
+  return text_hash(yaml);
+}
+
 json make_golden(const LoadedScenario& file, const ScenarioPoint& p, const fs::path& dir,
                  const json* old) {
   json g;
   g["scenario"] = file.name;
   g["folder"] = p.folder;
-  g["resolved_hash"] = text_hash(p.resolved_yaml());
+  g["resolved_hash"] = location_free_hash(file, p);
   g["engine"] = p.scenario.sim.engine;
   g["tolerances"] = old && old->contains("tolerances") ? (*old)["tolerances"]
                                                        : default_tolerances(p.scenario.sim.engine);

@@ -502,4 +502,30 @@ TEST_F(Batch, RegressPassesOnItsOwnGoldensAndReportsInjectedDeviations) {
   EXPECT_NE(read(log("cost")).find("costs/2/J_h"), std::string::npos) << read(log("cost"));
 }
 
+TEST_F(Batch, RegressGoldensDoNotDependOnWhereTheCheckoutIs) {
+  // A scenario with a file the loader resolves to an absolute path (a table reference): its
+  // golden, made in one folder, matches the same files in another folder without the
+  // "scenario differs" note, which a changed scenario still gets.
+  const char* scenario = R"(name: table_ref
+sim: {engine: linear, duration: 0.5, dt: 0.001}
+metrics: {windows: [0.5]}
+task: {ref_r: {kind: table, file: refs.csv}}
+)";
+  const fs::path a = tmp.path / "a", b = tmp.path / "elsewhere" / "b";
+  for (const fs::path& d : {a, b}) {
+    fs::create_directories(d);
+    write(d / "s.yaml", scenario);
+    write(d / "refs.csv", "t,p_1\n0,0.5\n1,0.7\n");
+  }
+  const fs::path golden = tmp.path / "golden";
+  ASSERT_EQ(phrisim({"regress", a / "s.yaml", "--golden", golden, "--update"}, log("u")), 0)
+      << read(log("u"));
+  ASSERT_EQ(phrisim({"regress", b / "s.yaml", "--golden", golden}, log("b")), 0) << read(log("b"));
+  EXPECT_EQ(read(log("b")).find("scenario differs"), std::string::npos) << read(log("b"));
+  write(b / "s.yaml", std::string(scenario) + "description: changed\n");
+  phrisim({"regress", b / "s.yaml", "--golden", golden}, log("changed"));
+  EXPECT_NE(read(log("changed")).find("scenario differs"), std::string::npos)
+      << read(log("changed"));
+}
+
 }  // namespace

@@ -98,6 +98,21 @@ Mat batch_ls(const Samples& d, double lambda, double p0, const Mat& theta0) {
 
 const Loop kPaper(10, 25, 0, 0.001);
 
+// RLS from the prior (K0, s0) over the samples `d` against weighted batch least squares from
+// the same prior: the relative difference of the parameter vectors (K_h', c).
+double rls_against_batch_ls(const Samples& d, const EstimatorSpec& spec, const Mat& K0,
+                            const Vec& s0) {
+  auto est = make_human_estimator(spec, setup_for(kPaper, K0, s0));
+  for (size_t i = 0; i < d.z.size(); ++i) est->add(i * 1e-3, d.z[i], d.uh[i], d.ur[i]);
+  Mat theta0(3, 1);
+  theta0 << K0.transpose(), K0 * s0;
+  const Mat ls = batch_ls(d, spec.forgetting, spec.initial_covariance, theta0);
+  const HumanEstimate& e = est->estimate();
+  Mat theta(3, 1);
+  theta << e.K_h.transpose(), e.c;
+  return (theta - ls).norm() / ls.norm();
+}
+
 TEST(Estimator, RlsEqualsBatchLeastSquaresWithoutForgetting) {
   const Mat K = row2(40, 12), Kr = row2(30, 10);
   const Samples d = run(kPaper, K, v2(1, 0), Kr, v2(0.5, 0), 3000, 2.0, 0.5);
@@ -105,17 +120,7 @@ TEST(Estimator, RlsEqualsBatchLeastSquaresWithoutForgetting) {
   spec.forgetting = 1.0;
   spec.jump_threshold = 0;  // plain RLS
   spec.initial_covariance = 1e2;
-  const Mat K0 = row2(10, 1);
-  const Vec s0 = v2(0.5, 0);
-  auto est = make_human_estimator(spec, setup_for(kPaper, K0, s0));
-  for (size_t i = 0; i < d.z.size(); ++i) est->add(i * 1e-3, d.z[i], d.uh[i], d.ur[i]);
-  Mat theta0(3, 1);
-  theta0 << K0.transpose(), K0 * s0;
-  const Mat ls = batch_ls(d, 1.0, 1e2, theta0);
-  const HumanEstimate& e = est->estimate();
-  Mat theta(3, 1);
-  theta << e.K_h.transpose(), e.c;
-  EXPECT_LT((theta - ls).norm() / ls.norm(), 1e-9) << theta.transpose() << " vs " << ls.transpose();
+  EXPECT_LT(rls_against_batch_ls(d, spec, row2(10, 1), v2(0.5, 0)), 1e-9);
 }
 
 TEST(Estimator, UniformForgettingRlsEqualsWeightedLeastSquares) {
@@ -126,17 +131,7 @@ TEST(Estimator, UniformForgettingRlsEqualsWeightedLeastSquares) {
   spec.directional = false;  // uniform forgetting: the weighted least squares below
   spec.jump_threshold = 0;
   spec.initial_covariance = 10;  // the data shrink P: the wind-up guard never acts
-  const Mat K0 = row2(10, 1);
-  const Vec s0 = v2(0.2, 0);
-  auto est = make_human_estimator(spec, setup_for(kPaper, K0, s0));
-  for (size_t i = 0; i < d.z.size(); ++i) est->add(i * 1e-3, d.z[i], d.uh[i], d.ur[i]);
-  Mat theta0(3, 1);
-  theta0 << K0.transpose(), K0 * s0;
-  const Mat ls = batch_ls(d, 0.999, 10, theta0);
-  const HumanEstimate& e = est->estimate();
-  Mat theta(3, 1);
-  theta << e.K_h.transpose(), e.c;
-  EXPECT_LT((theta - ls).norm() / ls.norm(), 1e-9) << theta.transpose() << " vs " << ls.transpose();
+  EXPECT_LT(rls_against_batch_ls(d, spec, row2(10, 1), v2(0.2, 0)), 1e-9);
 }
 
 TEST(Estimator, RlsRecoversANoiseFreeLawAndItsSetPoint) {

@@ -212,18 +212,21 @@ TEST_F(CartVideo, SnapshotPngDecodesAndIsTheFrameAtItsTime) {
   EXPECT_LT(best_diff, 4.0);
 }
 
-// Mean column of the human's reference marker (red sphere, 0.92 0.22 0.18) and its pixel count
-// (outside the strip chart, whose u_h line is red too).
-std::pair<double, int> red_marker_columns(const RgbImage& img) {
+// Mean column and count of the pixels outside the strip chart (whose lines share the markers'
+// colours) that `is_marker` accepts.
+template <class Pred>
+std::pair<double, int> marker_columns(const RgbImage& img, Pred is_marker) {
   double cols = 0;
   int count = 0;
   for (int y = 0; y < img.height; ++y)
-    for (int x = 0; x < img.width; ++x) {
-      if (in_chart(img, x, y)) continue;
-      const uint8_t* p = img.px(x, y);
-      if (p[0] > 170 && p[1] < 90 && p[2] < 90) cols += x, ++count;
-    }
+    for (int x = 0; x < img.width; ++x)
+      if (!in_chart(img, x, y) && is_marker(img.px(x, y))) cols += x, ++count;
   return {count ? cols / count : -1, count};
+}
+
+// The human's reference marker: a red sphere (0.92, 0.22, 0.18).
+std::pair<double, int> red_marker_columns(const RgbImage& img) {
+  return marker_columns(img, [](const uint8_t* p) { return p[0] > 170 && p[1] < 90 && p[2] < 90; });
 }
 
 TEST(VideoRecorder, HumanMarkerFollowsTheTargetInForce) {
@@ -255,17 +258,10 @@ TEST(VideoRecorder, HumanMarkerFollowsTheTargetInForce) {
   fs::remove_all(out.parent_path());
 }
 
-// Mean column and count of the estimate marker's orange (1.0, 0.62, 0.10), outside the chart.
+// The robot's estimate of the human's target: an orange sphere (1.0, 0.62, 0.10).
 std::pair<double, int> orange_marker_columns(const RgbImage& img) {
-  double cols = 0;
-  int count = 0;
-  for (int y = 0; y < img.height; ++y)
-    for (int x = 0; x < img.width; ++x) {
-      if (in_chart(img, x, y)) continue;
-      const uint8_t* p = img.px(x, y);
-      if (p[0] > 180 && p[1] > 110 && p[1] < 190 && p[2] < 100) cols += x, ++count;
-    }
-  return {count ? cols / count : -1, count};
+  return marker_columns(
+      img, [](const uint8_t* p) { return p[0] > 180 && p[1] > 110 && p[1] < 190 && p[2] < 100; });
 }
 
 TEST(VideoRecorder, EstimateMarkerIsDrawnAtTheRobotsEstimateOnlyWhenThereIsOne) {
