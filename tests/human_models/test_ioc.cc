@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 
 #include "closed_loop.h"
 #include "common/error.h"
@@ -588,6 +589,37 @@ TEST(IocFitFile, ErrorsPointAtFileLineColumn) {
   const IocFit ok = read_ioc_fit(write_file("f.yaml", "ioc:\n  weights: {Qhh: [1, 2], Rh: 3}\n"));
   EXPECT_EQ(ok.Qhh(1, 1), 2);
   EXPECT_EQ(ok.Rh(0, 0), 3);
+}
+
+// A fit-file error shows the line it points at and a caret under the bad value, as scenario
+// errors do: the caret's column is where the value starts in the echoed line.
+TEST(IocFitFile, ErrorsShowTheLineAndACaretUnderTheValue) {
+  struct Case {
+    std::string text, position, value;
+  } cases[] = {
+      {"ioc:\n  alpha: 1.5\n  weights: {Qhh: [1, 1], Rh: 1}\n", ":2:10: error: ioc.alpha", "1.5"},
+      {"ioc:\n  weights: {Qhh: [1, x], Rh: 1}\n", ":2:22: error: ioc.weights.Qhh", "x]"},
+      {"ioc:\n  samples: 2.5\n  weights: {Qhh: [1, 1], Rh: 1}\n", ":2:12: error: ioc.samples",
+       "2.5"},
+      {"ioc:\n  weights: {Qhh: [1, 2], Rh: -1}\n", ":2:30: error: ioc.weights.Rh", "-1}"},
+  };
+  for (const Case& c : cases) {
+    const auto p = write_file("f.yaml", c.text);
+    const std::string msg = error_of<InputError>([&] { read_ioc_fit(p); });
+    SCOPED_TRACE(msg);
+    std::istringstream lines(msg);
+    std::string first, source, caret;
+    std::getline(lines, first);
+    std::getline(lines, source);
+    std::getline(lines, caret);
+    EXPECT_EQ(first.rfind(p.string() + c.position, 0), 0u);
+    // The excerpt is line 2 of the file, " 2 | <line>", and the caret sits under the value.
+    const std::string line2 = c.text.substr(5, c.text.find('\n', 5) - 5);
+    EXPECT_EQ(source, " 2 | " + line2);
+    ASSERT_NE(caret.find('^'), std::string::npos);
+    EXPECT_EQ(caret.find('^'), source.find(c.value, 5));
+    EXPECT_EQ(caret.substr(0, 5), "   | ");
+  }
 }
 
 }  // namespace
