@@ -1,6 +1,6 @@
 # Role arbitration (gain tables, time-varying alpha, switching) is part of the room.
 add_library(phrisim_controllers care.cc small_gemm.cc game.cc controllers.cc costs.cc gain_table.cc arbitration.cc
-            human_estimator.cc estimated_policy.cc)
+            human_estimator.cc estimated_policy.cc controller_check.cc)
 target_include_directories(phrisim_controllers PUBLIC ${CMAKE_SOURCE_DIR}/src)
 # SLICOT (Fortran) is linked directly; libslicot.so already depends on libgfortran, BLAS and
 # LAPACK, but a static SLICOT would not, so name them explicitly.

@@ -42,14 +42,7 @@ void set_gains(const GainTable& table, double alpha, InterpolatedGains& scratch,
 }
 
 const SwitchingSpec& checked(const SwitchingSpec& spec) {
-  if (spec.human_leads == spec.robot_leads)
-    throw InputError(std::string("controller.switching: human_leads and robot_leads are both ") +
-                     to_string(spec.human_leads) + " (nothing to switch)");
-  if (!(spec.threshold - spec.hysteresis > 0 && spec.threshold + spec.hysteresis < 1))
-    throw InputError("controller.switching: threshold +- hysteresis must stay in (0, 1)");
-  if (!(spec.hysteresis >= 0)) throw InputError("controller.switching.hysteresis must be >= 0");
-  if (!(spec.blend >= 0 && std::isfinite(spec.blend)))
-    throw InputError("controller.switching.blend must be >= 0");
+  throw_problems_of("switching rule", check(spec));
   return spec;
 }
 
@@ -64,21 +57,21 @@ GainTable make_table(const Game& g, ControllerType type, const AlphaSource& s,
 
 AlphaSource AlphaSource::constant(double alpha) {
   if (!(alpha > 0 && alpha < 1))
-    throw InputError("controller.alpha must be in (0, 1) (got " + fmt_double(alpha) + ")");
+    throw InputError("alpha must be in (0, 1) (got " + fmt_double(alpha) + ")");
   AlphaSource s;
   s.alpha0_ = s.alpha_ = s.lo_ = s.hi_ = alpha;
   return s;
 }
 
 AlphaSource AlphaSource::schedule(std::vector<std::pair<double, double>> points) {
-  if (points.empty()) throw InputError("controller.alpha: a schedule needs at least one point");
+  if (points.empty()) throw InputError("alpha: a schedule needs at least one point");
   for (size_t i = 0; i < points.size(); ++i) {
     const auto [t, a] = points[i];
     if (!std::isfinite(t) || !(a > 0 && a < 1))
-      throw InputError("controller.alpha[" + std::to_string(i) +
+      throw InputError("alpha schedule [" + std::to_string(i) +
                        "]: expected a finite time and alpha in (0, 1)");
     if (i > 0 && !(t > points[i - 1].first))
-      throw InputError("controller.alpha[" + std::to_string(i) +
+      throw InputError("alpha schedule [" + std::to_string(i) +
                        "]: schedule times must increase strictly");
   }
   AlphaSource s;
@@ -105,15 +98,9 @@ Vec push_direction(const Vec& ref_h, const Vec& ref_r) {
 
 AlphaSource AlphaSource::force_law(const ArbitrationSpec& law, double alpha0, const Game& g,
                                    double dt, const std::vector<Vec>& later_ref_h) {
-  if (law.law != "force")
-    throw InputError("controller.arbitration.law: unknown law '" + law.law + "' (expected force)");
-  if (!(law.alpha_min > 0 && law.alpha_max < 1 && law.alpha_min <= law.alpha_max))
-    throw InputError("controller.arbitration: need 0 < alpha_min <= alpha_max < 1 (got " +
-                     fmt_double(law.alpha_min) + ", " + fmt_double(law.alpha_max) + ")");
-  if (!std::isfinite(law.gain)) throw InputError("controller.arbitration.gain must be finite");
-  if (!(law.rate_limit >= 0)) throw InputError("controller.arbitration.rate_limit must be >= 0");
+  throw_problems_of("arbitration law", check(law));
   if (!(dt > 0 && std::isfinite(dt))) throw InputError("arbitration: dt must be positive");
-  if (!std::isfinite(alpha0)) throw InputError("controller.alpha must be finite");
+  if (!std::isfinite(alpha0)) throw InputError("arbitration law: alpha must be finite");
   AlphaSource s;
   s.kind_ = Kind::force;
   s.alpha0_ = s.alpha_ = std::clamp(alpha0, law.alpha_min, law.alpha_max);
@@ -125,7 +112,8 @@ AlphaSource AlphaSource::force_law(const ArbitrationSpec& law, double alpha0, co
   s.direction_ = push_direction(g.ref_h, g.ref_r);
   bool can_push = !s.direction_.isZero(0);
   for (const Vec& r : later_ref_h) {
-    if (r.size() != g.ref_r.size()) throw InputError("task.ref_h_schedule: a target of wrong size");
+    if (r.size() != g.ref_r.size())
+      throw InputError("arbitration law: a later human target of wrong size");
     can_push = can_push || !push_direction(r, g.ref_r).isZero(0);
   }
   // A law that cannot move alpha is a constant.
@@ -212,7 +200,7 @@ SwitchingPolicy::SwitchingPolicy(const Game& g, const SwitchingSpec& spec, Alpha
       source_(std::move(alpha)),
       human_table_(make_table(g, spec.human_leads, source_, opt)),
       robot_table_(make_table(g, spec.robot_leads, source_, opt)) {
-  human_leads_at_start_ = human_leads_ = source_.initial() >= spec.threshold;
+  human_leads_at_start_ = human_leads_ = leading_type(spec, source_.initial()) == spec.human_leads;
   set_gains(table_of(human_leads_), source_.initial(), scratch_, gains_);
 }
 
@@ -265,10 +253,8 @@ Vec SwitchingPolicy::effort(const Vec& z) const {
 
 AlphaSource alpha_source(const ControllerSpec& c, const Game& g, double dt,
                          const std::vector<Vec>& later_ref_h) {
+  throw_problems_of("controller spec", check(c, dt));  // e.g. a law with an alpha schedule
   if (c.arbitration.enabled) {
-    if (!c.alpha_schedule.empty())
-      throw InputError(
-          "controller.arbitration starts from a number controller.alpha, not a schedule");
     return AlphaSource::force_law(c.arbitration, c.alpha, g, dt, later_ref_h);
   }
   if (!c.alpha_schedule.empty()) return AlphaSource::schedule(c.alpha_schedule);
@@ -281,9 +267,7 @@ std::unique_ptr<RobotPolicy> make_robot_policy(const ControllerSpec& c, const Ga
   AlphaSource src = alpha_source(c, g, dt, later_ref_h);
   if (src.is_constant()) {
     const double a = src.initial();
-    const ControllerType type = !c.switching                   ? c.type
-                                : a >= c.switch_spec.threshold ? c.switch_spec.human_leads
-                                                               : c.switch_spec.robot_leads;
+    const ControllerType type = c.switching ? leading_type(c.switch_spec, a) : c.type;
     ControllerGains gains = solve_controller(g, type, a);
     if (!gains.ok())
       throw RunError(std::string(to_string(type)) + " controller (alpha " + fmt_double(a) +

@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/problem.h"
 #include "common/types.h"
 #include "controllers/game.h"
 #include "controllers/human_estimator.h"
@@ -83,5 +84,23 @@ struct ControllerSpec {
   SharingSpec sharing;
   HumanModelSpec human_model;
 };
+
+// The room's checks of its specs (controller_check.cc), each constraint written once. Keys are
+// relative to the spec's block (the loader reports them at controller.switching.KEY, ...) and
+// messages name fields relative to it; the policies throw them for a spec built in code.
+// `switching`: the rule is used (type: switching), so its two controllers must differ.
+Problems check(const SwitchingSpec& s, bool switching = true);
+Problems check(const ArbitrationSpec& a);
+Problems check(const EnergyTankSpec& t);
+// Keys relative to the controller block: what type, alpha, arbitration, switching, sharing and
+// the human model allow together, and the update periods on the grid of the time step `dt`.
+Problems check(const ControllerSpec& c, double dt);
+
+// The controller a switching rule runs at `alpha` (interface.md: the human leads iff
+// alpha >= threshold).
+ControllerType leading_type(const SwitchingSpec& s, double alpha);
+// The controller active at t = 0: `type`, or with switching the one the rule picks at the
+// first alpha (clamped to [alpha_min, alpha_max] under a law).
+ControllerType type_at_start(const ControllerSpec& c);
 
 }  // namespace phrisim

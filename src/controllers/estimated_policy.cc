@@ -37,11 +37,10 @@ EstimatedPolicy::EstimatedPolicy(const Game& truth, ControllerType type, double 
   if (!truth_.ok())
     throw RunError(std::string(to_string(type)) + " controller (alpha " + fmt_double(alpha) +
                    ") cannot be solved: " + truth_.message);
-  if (!(dt > 0)) throw InputError("controller.human_model: dt must be positive");
+  if (!(dt > 0)) throw InputError("human model: dt must be positive");
   period_steps_ = std::max(1L, std::lround(spec.update_period / dt));
   if (spec.prior_ref_h.size() != ns)
-    throw InputError("controller.human_model.prior.ref_h must have " + std::to_string(ns) +
-                     " entries");
+    throw InputError("human model: prior.ref_h must have " + std::to_string(ns) + " entries");
   // The robot's belief: its own weights, and for the human Qhh := Qrr, Rh := Rr (CGT needs
   // them until the first estimate), the prior target.
   belief_game_ = truth;
@@ -53,12 +52,11 @@ EstimatedPolicy::EstimatedPolicy(const Game& truth, ControllerType type, double 
   if (spec.prior_gain.empty()) {
     const CareResult c = solve_care(truth.A, truth.Bh, truth.w.Qrr, truth.w.Rr);
     if (!c.ok())
-      throw RunError("controller.human_model.prior: the LQR gain of Qrr, Rr: " + c.message);
+      throw RunError("human model: the prior gain (the LQR gain of Qrr, Rr): " + c.message);
     K0 = c.K;
   } else {
     if (spec.prior_gain.size() != static_cast<size_t>(n * ns))
-      throw InputError("controller.human_model.prior.gain must hold " + std::to_string(n * ns) +
-                       " numbers");
+      throw InputError("human model: prior.gain must hold " + std::to_string(n * ns) + " numbers");
     K0 = gain_from_list(spec.prior_gain, n);
   }
   Vec s0 = spec.prior_ref_h;
@@ -89,7 +87,7 @@ EstimatedPolicy::EstimatedPolicy(const Game& truth, ControllerType type, double 
   try {
     estimator_ = make_human_estimator(spec.estimator, setup);
   } catch (const std::invalid_argument& e) {
-    throw InputError(std::string("controller.human_model.estimator: ") + e.what());
+    throw InputError(std::string("human model: estimator: ") + e.what());
   }
 }
 

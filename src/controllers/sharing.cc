@@ -18,20 +18,14 @@ class SharingPolicy : public RobotPolicy {
   SharingPolicy(const ControllerSpec& c, const Game& g, double dt) : spec_(c.sharing) {
     const int ns = g.n_state(), n = g.dof();
     const SharingSpec& s = spec_;
-    auto bad = [](const std::string& what) { throw InputError("controller.sharing: " + what); };
-    if (c.type != ControllerType::ncgt || c.switching || c.arbitration.enabled ||
-        !c.alpha_schedule.empty())
-      bad("needs controller.type: ncgt with a number alpha (the sharing rule is a Nash game)");
+    throw_problems_of("sharing rule", check(c, dt));  // a Nash game, update_period on the grid
+    auto bad = [](const std::string& what) { throw InputError("sharing rule: " + what); };
     if (s.C.rows() != ns || s.C.cols() != ns)
       bad("C must be " + std::to_string(ns) + " x " + std::to_string(ns));
     for (const auto& [t, d] : s.C_schedule)
       if (d.rows() != ns || d.cols() != ns || !std::isfinite(t))
         bad("C_schedule entries need a " + std::to_string(ns) + " x " + std::to_string(ns) + " C");
-    const double m = s.update_period / dt;
-    period_ = std::lround(m);
-    if (!(period_ >= 1) || std::abs(m - static_cast<double>(period_)) > 1e-9 * m)
-      bad("update_period must be a whole multiple of sim.dt (got " + fmt_double(s.update_period) +
-          ")");
+    period_ = std::lround(s.update_period / dt);
     A_ = g.A;
     B_ = g.Br;
     Rh_ = g.w.Rh;
@@ -39,8 +33,7 @@ class SharingPolicy : public RobotPolicy {
     Qh_ = c.alpha * g.w.Qhh;  // the human's own NCGT weight (no cross weights under sharing)
     gains_ = solve_controller(g, ControllerType::ncgt, c.alpha);
     if (!gains_.ok())
-      throw RunError("controller.sharing: the ncgt game at t = 0 cannot be solved: " +
-                     gains_.message);
+      throw RunError("sharing rule: the ncgt game at t = 0 cannot be solved: " + gains_.message);
     EstimatorSpec es;
     es.kind = EstimatorKind::observer;
     es.gamma_matrix = s.gamma;

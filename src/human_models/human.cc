@@ -12,36 +12,44 @@
 
 namespace phrisim {
 
-namespace {
-
-void check_spec(const HumanSpec& s, double dt) {
-  auto bad = [](const std::string& what) { throw InputError("human: error: " + what); };
-  if (!(dt > 0) || !std::isfinite(dt)) bad("dt must be positive");
+Problems check(const HumanSpec& s) {
+  auto bad = [](const char* key, const std::string& what) { return Problems{{key, what}}; };
   if (s.model != "ideal" && s.model != "ioc")
-    bad("human.model must be ideal or ioc (got '" + s.model + "')");
-  if (s.model == "ioc" && s.fit.empty()) bad("human.model: ioc needs human.fit");
-  if (!(s.noise.std >= 0) || !std::isfinite(s.noise.std)) bad("human.noise.std must be >= 0");
+    return bad("model", "model must be ideal or ioc (got '" + s.model + "')");
+  if (s.model == "ioc" && s.fit.empty())
+    return bad("model",
+               "model: ioc needs fit (expected the path of a fit file written by `phrisim ioc`)");
+  if (!(s.noise.std >= 0) || !std::isfinite(s.noise.std))
+    return bad("noise.std", "noise.std must be >= 0");
   if (s.noise.kind == NoiseSpec::Kind::ou && !(s.noise.tau > 0 && std::isfinite(s.noise.tau)))
-    bad("human.noise.tau must be > 0");
-  if (!(s.delay >= 0) || !std::isfinite(s.delay)) bad("human.delay must be >= 0");
-  if (s.delay / dt > 1e7) bad("human.delay is more than 1e7 steps");
-  if (!(s.lag >= 0) || !std::isfinite(s.lag)) bad("human.lag must be >= 0");
-  if (!(s.saturation > 0)) bad("human.saturation must be > 0");
-  if (!(s.rate_limit > 0)) bad("human.rate_limit must be > 0");
+    return bad("noise.tau", "noise.tau must be > 0");
+  if (!(s.delay >= 0) || !std::isfinite(s.delay)) return bad("delay", "delay must be >= 0");
+  if (!(s.lag >= 0) || !std::isfinite(s.lag)) return bad("lag", "lag must be >= 0");
+  if (!(s.saturation > 0)) return bad("saturation", "saturation must be > 0");
+  if (!(s.rate_limit > 0)) return bad("rate_limit", "rate_limit must be > 0");
   if (s.belief.alpha && !(*s.belief.alpha > 0 && *s.belief.alpha < 1))
-    bad("human.belief.alpha must be in (0, 1)");
-  if (!(s.gain_scale > 0) || !std::isfinite(s.gain_scale)) bad("human.gain_scale must be > 0");
+    return bad("belief.alpha", "belief.alpha must be in (0, 1)");
+  if (!(s.gain_scale > 0) || !std::isfinite(s.gain_scale))
+    return bad("gain_scale", "gain_scale must be > 0");
   for (size_t i = 0; i < s.gain_scale_schedule.size(); ++i) {
     const auto& [t, g] = s.gain_scale_schedule[i];
     if (!(t >= 0) || !std::isfinite(t) || !(g > 0) || !std::isfinite(g) ||
         (i > 0 && !(t > s.gain_scale_schedule[i - 1].first)))
-      bad("human.gain_scale schedule: times >= 0 strictly increasing, values > 0");
+      return bad("gain_scale", "gain_scale schedule: times >= 0 strictly increasing, values > 0");
   }
   if (s.arm_mass && (!(*s.arm_mass >= 0) || !std::isfinite(*s.arm_mass)))
-    bad("human.arm_mass must be >= 0");
+    return bad("arm_mass", "arm_mass must be >= 0");
+  return {};
 }
 
-}  // namespace
+Problems check_delay(const HumanSpec& s, double dt) {
+  if (!(dt > 0) || !std::isfinite(dt)) return {{"", "the time step dt must be positive"}};
+  if (s.delay / dt > 1e7)  // what the sampled loop can hold
+    return {{"delay", "delay = " + fmt_short(s.delay) +
+                          " s is more than 1e7 steps of the time step dt (expected delay <= " +
+                          fmt_short(1e7 * dt) + " s)"}};
+  return {};
+}
 
 double gain_scale_at(const HumanSpec& h, double t) {
   const auto& sch = h.gain_scale_schedule;
@@ -151,7 +159,8 @@ struct Human::Impl {
 Human::Human(const HumanSpec& spec, const Game& game, const ControllerGains& robot, double dt,
              const std::optional<FittedWeights>& fitted)
     : impl_(std::make_unique<Impl>(spec)) {
-  check_spec(spec, dt);
+  throw_problems("human", check(spec));
+  throw_problems("human", check_delay(spec, dt));
   Impl& m = *impl_;
   m.game = game;
   m.robot = robot;

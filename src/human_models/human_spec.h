@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/problem.h"
 #include "common/types.h"
 #include "controllers/game.h"
 
@@ -53,5 +54,11 @@ struct FittedWeights {
   Mat Qhh, Rh;
   std::string source;
 };
+
+// The human room's checks (human.cc), each constraint written once; keys relative to the
+// `human` block. The loader reports the first problem at its key, the Human throws it.
+Problems check(const HumanSpec& s);
+// The delay against the time step dt: at most 1e7 steps (what the sampled loop can hold).
+Problems check_delay(const HumanSpec& s, double dt);
 
 }  // namespace phrisim

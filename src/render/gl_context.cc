@@ -3,6 +3,7 @@
 #include <mutex>
 
 #include "common/error.h"
+#include "render/video_spec.h"
 
 namespace phrisim {
 namespace {
@@ -28,10 +29,7 @@ std::string gl_loader_backend() {
 }
 
 std::unique_ptr<GlContext> make_gl_context(const std::string& backend, int width, int height) {
-  if (backend != "osmesa" && backend != "egl") {
-    throw InputError("video.backend: error: unknown backend '" + backend +
-                     "' (expected osmesa | egl)");
-  }
+  throw_problems("video", check_backend(backend));
   LoaderBinding& b = loader_binding();
   std::lock_guard lock(b.mutex);
   if (!b.backend.empty() && b.backend != backend) {

@@ -15,6 +15,7 @@ extern "C" {
 
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "render/video_spec.h"
 
 namespace phrisim {
 
@@ -125,13 +126,8 @@ struct Mp4Encoder::Impl {
   }
 
   static void check_settings(const EncoderSettings& s) {
-    if (s.width <= 0 || s.height <= 0 || s.width % 2 || s.height % 2) {
-      throw InputError("video.width/height: error: size " + std::to_string(s.width) + "x" +
-                       std::to_string(s.height) + " must be positive and even (yuv420p)");
-    }
-    if (!(std::isfinite(s.fps) && s.fps > 0)) {
-      throw InputError("video.fps: error: must be a positive number");
-    }
+    throw_problems("video", check_frame_size(s.width, s.height));
+    throw_problems("video", check_fps(s.fps));
   }
 
   void open_encoder(const EncoderSettings& s) {

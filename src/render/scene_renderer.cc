@@ -10,11 +10,11 @@
 #include "common/error.h"
 #include "render/gl_context.h"
 #include "render/strip_chart.h"
+#include "render/video_spec.h"
 
 namespace phrisim {
 namespace {
 
-constexpr int kMaxSize = 8192;           // beyond any GL renderbuffer limit we rely on
 constexpr size_t kTraceLength = 90;      // frames of end-effector path kept in the trace
 constexpr size_t kTraceSegments = 30;    // line geoms drawn for it
 constexpr double kArrowLength = 0.4;     // m: the default scale draws the t = 0 peak this long
@@ -70,24 +70,9 @@ std::unique_ptr<mjModel, ModelDeleter> load_model(const std::filesystem::path& p
 }
 
 void check_setup(const RenderSetup& s) {
-  if (s.width <= 0 || s.height <= 0 || s.width > kMaxSize || s.height > kMaxSize) {
-    throw InputError("video.width/height: error: size " + std::to_string(s.width) + "x" +
-                     std::to_string(s.height) + " out of range (expected 2.." +
-                     std::to_string(kMaxSize) + ")");
-  }
-  if (s.width % 2 || s.height % 2) {
-    throw InputError("video.width/height: error: size " + std::to_string(s.width) + "x" +
-                     std::to_string(s.height) +
-                     " is odd (expected even width and height: yuv420p halves both)");
-  }
-  if (s.quality != "default" && s.quality != "fast" && s.quality != "high") {
-    throw InputError("video.quality: error: unknown quality '" + s.quality +
-                     "' (expected default | fast | high)");
-  }
-  if (s.backend != "osmesa" && s.backend != "egl") {
-    throw InputError("video.backend: error: unknown backend '" + s.backend +
-                     "' (expected osmesa | egl)");
-  }
+  for (const Problems& p :
+       {check_frame_size(s.width, s.height), check_quality(s.quality), check_backend(s.backend)})
+    throw_problems("video", p);
 }
 
 int body_id(const mjModel* m, std::initializer_list<const char*> names) {

@@ -23,10 +23,7 @@ int64_t frame_count(double duration, double fps) {
 }
 
 void check_spec(const VideoSpec& spec, const Scenario& sc) {
-  if (!(std::isfinite(spec.fps) && spec.fps > 0 && spec.fps <= 1000)) {
-    throw InputError("video.fps: error: " + std::to_string(spec.fps) +
-                     " out of range (expected 0 < fps <= 1000)");
-  }
+  throw_problems("video", check(spec));
   if (!(std::isfinite(sc.sim.duration) && sc.sim.duration > 0)) {
     throw InputError("sim.duration: error: a video needs a positive, finite duration");
   }

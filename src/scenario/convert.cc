@@ -129,6 +129,40 @@ bool in_range(double v, Range r) {
   return false;
 }
 
+// The node at `path` ("a.b[2][0]") below `from`, or the deepest node written on the way there
+// (`complete` false).
+const YNode* walk(const YNode* from, const std::string& path, bool& complete) {
+  complete = true;
+  const YNode* n = from;
+  size_t i = 0;
+  while (i < path.size()) {
+    const YNode* next = nullptr;
+    if (path[i] == '[') {
+      const size_t j = std::min(path.find(']', i), path.size());
+      size_t index = 0;
+      std::from_chars(path.data() + i + 1, path.data() + j, index);
+      if (n->is_seq() && index < n->items.size()) next = &n->items[index];
+      i = j + 1;
+    } else {
+      if (path[i] == '.') ++i;
+      const size_t j = std::min(path.find_first_of(".[", i), path.size());
+      next = n->is_map() ? n->find(path.substr(i, j - i)) : nullptr;
+      i = j;
+    }
+    if (!next) {
+      complete = false;
+      return n;
+    }
+    n = next;
+  }
+  return n;
+}
+
+std::string join_path(const std::string& section, const std::string& key) {
+  if (section.empty() || key.empty()) return section + key;
+  return key[0] == '[' ? section + key : section + "." + key;
+}
+
 class Converter {
  public:
   Converter(const SourceTexts& texts, const SourceLoc& fallback)
@@ -509,6 +543,7 @@ class LoadVisitor final : public FieldVisitor, public CheckContext {
   // CheckContext
   const YNode* node(const char* key) const override { return get(key); }
   const YNode* section_node() const override { return map_; }
+  const YNode* root_node() const override { return &root_; }
   const YNode* node_at(std::initializer_list<const char*> keys) const override {
     const YNode* n = &root_;
     for (const char* k : keys) {
@@ -747,6 +782,20 @@ void LoadVisitor::number_rows(const char* key, std::vector<double>& x, const cha
 }
 
 }  // namespace
+
+void CheckContext::report(const std::string& section, const Problems& problems) const {
+  if (problems.empty()) return;
+  const Problem& p = problems.front();
+  const std::string what = problem_text(section, p);
+  bool complete = false;
+  const YNode* at = walk(root_node(), join_path(section, p.key), complete);
+  for (const std::string& other : p.or_keys) {
+    if (complete) break;
+    const YNode* n = walk(root_node(), join_path(section, other), complete);
+    if (complete) at = n;
+  }
+  fail(at, what);
+}
 
 Scenario convert_scenario(const YNode& root, const std::string& source_file,
                           const SourceTexts& texts) {

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/problem.h"
 #include "common/reference.h"
 #include "common/types.h"
 #include "controllers/game.h"
@@ -63,7 +64,14 @@ class CheckContext {
   virtual const YNode* node(const char* key) const = 0;
   virtual const YNode* section_node() const = 0;
   virtual const YNode* node_at(std::initializer_list<const char*> path) const = 0;
+  virtual const YNode* root_node() const = 0;
   [[noreturn]] virtual void fail(const YNode* at, const std::string& what) const = 0;
+  // A room's check() of the spec it owns, written at `section` (a dotted path from the top, ""
+  // for the top): fails at the first problem, at the node its key path names (relative to
+  // `section`; else its `or_keys`, else the nearest written node on the way). A message that
+  // starts with a key of the section gets it qualified ("video.width must be even"), any other
+  // is prefixed "SECTION: "; at the top it is shown as written. Nothing when `problems` is empty.
+  void report(const std::string& section, const Problems& problems) const;
   // The first non-null of `nodes` (the node to blame for a constraint between keys).
   static const YNode* first_of(std::initializer_list<const YNode*> nodes) {
     for (const YNode* n : nodes)

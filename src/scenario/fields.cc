@@ -26,16 +26,6 @@ const char* const kSweepKey = "sweep";
 
 namespace {
 
-constexpr double kMaxSteps = 1e8;
-constexpr double kGridTol = 1e-9;  // relative tolerance of "a whole number of steps"
-
-// Whole multiple k >= 1 of `step` within the grid tolerance.
-bool whole_multiple(double value, double step) {
-  const double r = value / step;
-  const double k = std::round(r);
-  return k >= 1 && std::abs(r - k) <= kGridTol * r;
-}
-
 Size dof_size(int n) { return Size{n, 1, "plant.dof = " + std::to_string(n)}; }
 Size state_size(int n) { return Size{2 * n, 2, "2 * plant.dof = " + std::to_string(2 * n)}; }
 
@@ -86,7 +76,7 @@ void visit_weights(FieldVisitor& v, Weights& w, int n) {
            {"", "NCGT cross weight (the robot's cost of the human's effort); 0 = none"});
 }
 
-void visit_arbitration(FieldVisitor& v, ArbitrationSpec& a, const ControllerSpec& c) {
+void visit_arbitration(FieldVisitor& v, ArbitrationSpec& a) {
   std::string law = a.law;
   v.choice("law", law, {"force"}, {});
   a.law = law;
@@ -94,17 +84,7 @@ void visit_arbitration(FieldVisitor& v, ArbitrationSpec& a, const ControllerSpec
   v.number("alpha_min", a.alpha_min, Range::open01, Inf::no, {});
   v.number("alpha_max", a.alpha_max, Range::open01, Inf::no, {"", "`>= alpha_min`"});
   v.number("rate_limit", a.rate_limit, Range::positive, Inf::allowed, {"1/s"});
-  v.check([&](const CheckContext& k) {
-    const std::string sec = "controller.arbitration";
-    if (a.alpha_min > a.alpha_max)
-      k.fail(k.first_of({k.node("alpha_max"), k.node("alpha_min")}),
-             sec + ".alpha_max must be >= alpha_min (got alpha_min = " + fmt_double(a.alpha_min) +
-                 ", alpha_max = " + fmt_double(a.alpha_max) + ")");
-    if (!c.alpha_schedule.empty())
-      k.fail(nullptr, sec +
-                          " starts from a number controller.alpha (expected a number, not a "
-                          "schedule, in controller.alpha)");
-  });
+  v.check([&](const CheckContext& k) { k.report("controller.arbitration", check(a)); });
 }
 
 void visit_switching(FieldVisitor& v, SwitchingSpec& s) {
@@ -117,13 +97,9 @@ void visit_switching(FieldVisitor& v, SwitchingSpec& s) {
   v.number("hysteresis", s.hysteresis, Range::nonneg, Inf::no,
            {"", "a half-width; `threshold +- hysteresis` inside (0, 1)"});
   v.number("blend", s.blend, Range::nonneg, Inf::no, {"s"});
-  v.check([&](const CheckContext& k) {
-    if (!(s.threshold - s.hysteresis > 0 && s.threshold + s.hysteresis < 1))
-      k.fail(k.first_of({k.node("hysteresis"), k.node("threshold")}),
-             "controller.switching: threshold +- hysteresis must stay in (0, 1), else a role is "
-             "never reached (got threshold = " +
-                 fmt_double(s.threshold) + ", hysteresis = " + fmt_double(s.hysteresis) + ")");
-  });
+  // The block is read even when not used: its two controllers must differ only with
+  // type: switching (visit_controller).
+  v.check([&](const CheckContext& k) { k.report("controller.switching", check(s, false)); });
 }
 
 void visit_energy_tank(FieldVisitor& v, EnergyTankSpec& t) {
@@ -131,19 +107,10 @@ void visit_energy_tank(FieldVisitor& v, EnergyTankSpec& t) {
   v.number("initial", t.initial, Range::nonneg, Inf::no, {"J", "in [min, max]"});
   v.number("max", t.max, Range::positive, Inf::no, {"J"});
   v.number("min", t.min, Range::nonneg, Inf::no, {"J", "`< max`"});
-  v.check([&](const CheckContext& k) {
-    if (!(t.min < t.max))
-      k.fail(k.first_of({k.node("min"), k.node("max")}),
-             "controller.energy_tank.min must be < max (got min = " + fmt_double(t.min) +
-                 ", max = " + fmt_double(t.max) + ")");
-    if (!(t.initial >= t.min && t.initial <= t.max))
-      k.fail(k.first_of({k.node("initial"), k.node("min"), k.node("max")}),
-             "controller.energy_tank.initial must be in [min, max] = [" + fmt_double(t.min) + ", " +
-                 fmt_double(t.max) + "] (got " + fmt_double(t.initial) + ")");
-  });
+  v.check([&](const CheckContext& k) { k.report("controller.energy_tank", check(t)); });
 }
 
-void visit_sharing(FieldVisitor& v, SharingSpec& s, const ControllerSpec& c, int n) {
+void visit_sharing(FieldVisitor& v, SharingSpec& s, int n) {
   const Size n2 = state_size(n);
   v.matrix("C", s.C, n2, Definite::psd, 1.0, 0.0,
            {"", "the total weight: the robot's is Q_r = C - Qh_est"});
@@ -161,13 +128,6 @@ void visit_sharing(FieldVisitor& v, SharingSpec& s, const ControllerSpec& c, int
            {"", "the observer's adaptation gain (Li: alpha)"});
   v.matrix("observer_gain", s.observer_gain, n2, Definite::psd, 20.0, 20.0,
            {"1/s", "the observer's Gamma"});
-  v.check([&](const CheckContext& k) {
-    if (c.type != ControllerType::ncgt || c.switching || c.arbitration.enabled ||
-        !c.alpha_schedule.empty())
-      k.fail(k.section_node(),
-             "controller.sharing needs controller.type: ncgt with a number alpha (no "
-             "arbitration or switching)");
-  });
 }
 
 void visit_controller(FieldVisitor& v, ControllerSpec& c, int n) {
@@ -183,7 +143,7 @@ void visit_controller(FieldVisitor& v, ControllerSpec& c, int n) {
                         "held outside); the typed alpha is then its first value"});
   v.optional_section("arbitration", c.arbitration.enabled,
                      {"", "writing it turns the force law on; needs a number `alpha`", "absent"},
-                     [&] { visit_arbitration(v, c.arbitration, c); });
+                     [&] { visit_arbitration(v, c.arbitration); });
   v.section("switching", {"", "used when `type: switching`"},
             [&] { visit_switching(v, c.switch_spec); });
   v.optional_section("energy_tank", c.energy_tank.written,
@@ -192,22 +152,10 @@ void visit_controller(FieldVisitor& v, ControllerSpec& c, int n) {
   v.optional_section(
       "sharing", c.sharing.enabled,
       {"", "Li et al. 2019's sharing rule (docs/li2019.md); needs `type: ncgt`", "absent"},
-      [&] { visit_sharing(v, c.sharing, c, n); });
+      [&] { visit_sharing(v, c.sharing, n); });
   v.check([&](const CheckContext& k) {
-    const SwitchingSpec& S = c.switch_spec;
-    if (c.switching && S.human_leads == S.robot_leads)
-      k.fail(k.first_of({k.node_at({"controller", "switching", "robot_leads"}),
-                         k.node_at({"controller", "switching", "human_leads"}), k.node("switching"),
-                         k.node("type")}),
-             "controller.switching: human_leads and robot_leads must differ with type: "
-             "switching (both are " +
-                 std::string(to_string(S.human_leads)) + "; nothing to switch)");
-    if (!c.switching) return;
-    // The controller active at t = 0 (interface.md: the human leads iff alpha >= threshold).
-    double a0 = c.alpha;
-    if (c.arbitration.enabled)
-      a0 = std::clamp(a0, c.arbitration.alpha_min, c.arbitration.alpha_max);
-    c.type = a0 >= S.threshold ? S.human_leads : S.robot_leads;
+    if (c.switching) k.report("controller.switching", check(c.switch_spec));
+    c.type = type_at_start(c);
   });
 }
 
@@ -297,37 +245,6 @@ void visit_human_model(FieldVisitor& v, HumanModelSpec& h, const Scenario& sc) {
             "last re-solve; 0 = every update_period"});
 }
 
-// controller.sharing against the step grid.
-void check_sharing(const CheckContext& k, const Scenario& s) {
-  const SharingSpec& sh = s.controller.sharing;
-  if (!sh.enabled) return;
-  if (!whole_multiple(sh.update_period, s.sim.dt))
-    k.fail(k.first_of({k.node_at({"controller", "sharing", "update_period"}),
-                       k.node_at({"controller", "sharing"})}),
-           "controller.sharing.update_period must be a whole multiple of sim.dt (got " +
-               fmt_double(sh.update_period) + " s, dt = " + fmt_double(s.sim.dt) + " s)");
-}
-
-// controller.human_model against the rest: a fixed game, update_period on the step grid.
-void check_human_model(const CheckContext& k, const Scenario& s) {
-  const HumanModelSpec& h = s.controller.human_model;
-  if (!h.enabled || !h.estimated) return;
-  const ControllerSpec& c = s.controller;
-  if (c.sharing.enabled)
-    k.fail(k.node_at({"controller", "sharing"}),
-           "controller.sharing runs its own observer: it cannot be combined with "
-           "controller.human_model.source: estimated");
-  if (c.switching || c.arbitration.enabled || !c.alpha_schedule.empty())
-    k.fail(k.node_at({"controller", "human_model", "source"}),
-           "controller.human_model.source: estimated needs a fixed game (controller.type cgt, "
-           "lqr or ncgt and a constant alpha)");
-  if (!whole_multiple(h.update_period, s.sim.dt))
-    k.fail(k.first_of({k.node_at({"controller", "human_model", "update_period"}),
-                       k.node_at({"controller", "human_model"})}),
-           "controller.human_model.update_period must be a whole multiple of sim.dt (got " +
-               fmt_double(h.update_period) + " s, dt = " + fmt_double(s.sim.dt) + " s)");
-}
-
 void visit_noise(FieldVisitor& v, NoiseSpec& s) {
   v.number("std", s.std, Range::nonneg, Inf::no, {"N"});
   std::string kind = s.kind == NoiseSpec::Kind::ou ? "ou" : "white";
@@ -343,12 +260,8 @@ void visit_belief(FieldVisitor& v, BeliefSpec& b) {
 }
 
 void check_fit(const CheckContext& k, const HumanSpec& h) {
-  if (h.model != "ioc") return;
+  if (h.model != "ioc" || h.fit.empty()) return;  // no fit: check(HumanSpec) says so
   const YNode* fit = k.node("fit");
-  if (h.fit.empty())
-    k.fail(k.first_of({fit, k.node("model")}),
-           "human.model: ioc needs human.fit (expected the path of a fit file written by "
-           "`phrisim ioc`)");
   std::error_code ec;
   if (!std::filesystem::is_regular_file(h.fit, ec))
     k.fail(fit, "human.fit: no such file '" + shorten(fit->text) + "' (resolved to " + h.fit +
@@ -358,7 +271,6 @@ void check_fit(const CheckContext& k, const HumanSpec& h) {
 void visit_human(FieldVisitor& v, HumanSpec& h) {
   v.choice("model", h.model, {"ideal", "ioc"}, {});
   v.path("fit", h.fit, {"", "the fit file of `phrisim ioc`; required with `model: ioc`"});
-  v.check([&](const CheckContext& k) { check_fit(k, h); });
   v.section("noise", {}, [&] { visit_noise(v, h.noise); });
   v.number("delay", h.delay, Range::nonneg, Inf::no, {"s"});
   v.number("lag", h.lag, Range::nonneg, Inf::no, {"s"});
@@ -374,55 +286,27 @@ void visit_human(FieldVisitor& v, HumanSpec& h) {
   v.optional_number(
       "arm_mass", h.arm_mass, Range::nonneg,
       {"kg", "the hand's mass on the handle: the sensor measures u_h - arm_mass a", "0"});
+  v.check([&](const CheckContext& k) {
+    k.report("human", check(h));
+    check_fit(k, h);
+  });
 }
 
-void check_steps(const CheckContext& k, const SimSpec& s) {
-  const YNode *dur = k.node("duration"), *dt = k.node("dt");
-  const double steps = s.duration / s.dt;
-  if (s.dt > s.duration)
-    k.fail(k.first_of({dt, dur}),
-           "sim.dt must not exceed sim.duration (got dt = " + fmt_double(s.dt) +
-               " s, duration = " + fmt_double(s.duration) + " s)");
-  if (steps > kMaxSteps)  // a long duration is the likelier mistake: point at it first
-    k.fail(k.first_of({dur, dt}), "sim.duration / sim.dt = " + fmt_short(s.duration) + " s / " +
-                                      fmt_short(s.dt) + " s is " + fmt_short(steps) +
-                                      " steps (expected at most 1e8)");
-  if (!whole_multiple(s.duration, s.dt))
-    k.fail(k.first_of({dur, dt}),
-           "sim.duration must be a whole number of sim.dt steps (got duration / dt = " +
-               fmt_double(steps) + ")");
-}
-
-void check_output_dt(const CheckContext& k, SimSpec& s) {
-  if (!(s.output_dt > 0)) {
-    s.output_dt = s.dt;  // 0 (or absent) means dt; the typed value is always filled in
-    return;
-  }
-  const YNode* o = k.node("output_dt");
-  if (!whole_multiple(s.output_dt, s.dt))
-    k.fail(o,
-           "sim.output_dt must be a positive whole multiple of sim.dt, or 0 for sim.dt (got "
-           "output_dt / dt = " +
-               fmt_double(s.output_dt / s.dt) + ")");
-  if (!whole_multiple(s.duration, s.output_dt))
-    k.fail(o,
-           "sim.duration must be a whole number of sim.output_dt samples (got duration / "
-           "output_dt = " +
-               fmt_double(s.duration / s.output_dt) + ")");
+// sim.output_dt 0 (or absent) means dt: the typed value is always filled in.
+void fill_output_dt(SimSpec& s) {
+  if (!(s.output_dt > 0)) s.output_dt = s.dt;
 }
 
 // sim.axes defaults to [sim.axis] in 1 DOF, else the first n of x, y, z, rx, ry, rz; with more
-// than one DOF sim.axis is not used (files that set it for the linear engine stay valid).
-void check_axes(const CheckContext& k, SimSpec& s, int n) {
+// than one DOF sim.axis is not used (files that set it for the linear engine stay valid). In
+// 1 DOF an axes written without axis sets it (check_axes then asks that the two agree).
+void fill_axes(const CheckContext& k, SimSpec& s, int n) {
   static const std::vector<std::string> names = {"x", "y", "z", "rx", "ry", "rz"};
-  const YNode* axes = k.node("axes");
-  if (!axes)
+  if (!k.node("axes"))
     s.axes = n == 1 ? std::vector<std::string>{s.axis}
                     : std::vector<std::string>(names.begin(), names.begin() + n);
-  else if (n == 1 && k.node("axis") && s.axes[0] != s.axis)
-    k.fail(axes, "sim.axes [" + s.axes[0] + "] contradicts sim.axis: " + s.axis +
-                     " (expected one of them, or the same axis)");
-  if (n == 1) s.axis = s.axes[0];  // the two agree in 1 DOF
+  else if (n == 1 && !k.node("axis"))
+    s.axis = s.axes[0];
 }
 
 void visit_sensor(FieldVisitor& v, SensorSpec& s) {
@@ -439,10 +323,9 @@ void visit_sim(FieldVisitor& v, SimSpec& s, int n) {
   v.number("duration", s.duration, Range::positive, Inf::no,
            {"s", "a whole number of `dt` steps (within 1e-9 relative), `duration / dt <= 1e8`"});
   v.number("dt", s.dt, Range::positive, Inf::no, {"s", "`<= duration`"});
-  v.check([&](const CheckContext& k) { check_steps(k, s); });
   v.number("output_dt", s.output_dt, Range::nonneg, Inf::no,
            {"s", "0 (means `dt`) or a whole multiple of `dt` dividing `duration`", "`dt`"});
-  v.check([&](const CheckContext& k) { check_output_dt(k, s); });
+  v.check([&](const CheckContext&) { fill_output_dt(s); });
   v.choice("axis", s.axis, {"x", "y", "z"},
            {"", "MuJoCo 1-DOF task axis, base frame; not used with `plant.dof` > 1"});
   v.name_list("axes", s.axes, {"x", "y", "z", "rx", "ry", "rz"}, dof_size(n), "axis",
@@ -450,7 +333,7 @@ void visit_sim(FieldVisitor& v, SimSpec& s, int n) {
                "the MuJoCo task coordinates (positions m, rotation vector rad; base frame); "
                "in 1 DOF it must agree with `axis`; the linear engine ignores it",
                "`[axis]` in 1 DOF, else the first n of `[x, y, z, rx, ry, rz]`"});
-  v.check([&](const CheckContext& k) { check_axes(k, s, n); });
+  v.check([&](const CheckContext& k) { fill_axes(k, s, n); });
   v.section("sensor",
             {"",
              "the UR5's wrist force/torque sensor (MuJoCo engine only; the linear engine "
@@ -489,54 +372,11 @@ void visit_metrics(FieldVisitor& v, MetricsSpec& m, double duration) {
   });
 }
 
-// task.ref_h_schedule against the step grid: each entry takes effect at its own step, after
-// t = 0 (that target is task.ref_h) and before the last sample (whose efforts are never
-// applied: a change there would alter nothing but that row).
-void check_ref_h_schedule(const CheckContext& k, const Scenario& s) {
-  const YNode* sch = k.node_at({"task", "ref_h_schedule"});
-  const long steps = std::lround(s.sim.duration / s.sim.dt);
-  long prev_k = 0;
-  for (size_t i = 0; i < s.task.ref_h_schedule.size(); ++i) {
-    const YNode& tn = sch->items[i].items[0];
-    const std::string p = "task.ref_h_schedule[" + std::to_string(i) + "]";
-    const double t = s.task.ref_h_schedule[i].first;
-    const long step = ref_h_schedule_step(t, s.sim.dt);
-    if (step < 1)
-      k.fail(&tn, p + " time " + fmt_double(t) +
-                      " takes effect at t = 0 (the first step at or after it; expected at least "
-                      "sim.dt = " +
-                      fmt_double(s.sim.dt) + ", a target from t = 0 is task.ref_h)");
-    if (step >= steps)
-      k.fail(&tn, p + " time must be at most sim.duration - sim.dt = " +
-                      fmt_double(s.sim.duration - s.sim.dt) + " (got " + shorten(tn.text) +
-                      "; the first step at or after it is the last sample)");
-    if (i > 0 && step == prev_k)
-      k.fail(&tn, p + " takes effect at the same step as entry " + std::to_string(i - 1) +
-                      " (t = " + fmt_double(static_cast<double>(step) * s.sim.dt) +
-                      "; expected entries at least sim.dt = " + fmt_double(s.sim.dt) +
-                      " apart, the first step at or after t)");
-    prev_k = step;
-  }
-}
-
-void check_even(const CheckContext& k, const char* key, int value) {
-  if (value % 2 != 0)
-    k.fail(k.node(key), std::string("video.") + key + " must be even (got " + k.node(key)->text +
-                            "; H.264 in yuv420p needs even sizes)");
-}
-
 void visit_video(FieldVisitor& v, VideoSpec& s) {
   v.boolean("enabled", s.enabled, {});
   v.integer("width", s.width, 16, 8192, {"px", "even (H.264 yuv420p)"});
-  v.check([&](const CheckContext& k) { check_even(k, "width", s.width); });
   v.integer("height", s.height, 16, 8192, {"px", "even"});
-  v.check([&](const CheckContext& k) { check_even(k, "height", s.height); });
   v.number("fps", s.fps, Range::positive, Inf::no, {"1/s", "in [0.1, 1000]"});
-  v.check([&](const CheckContext& k) {
-    if (s.fps > 1000 || s.fps < 0.1)
-      k.fail(k.node("fps"),
-             "video.fps must be in [0.1, 1000] (got " + shorten(k.node("fps")->text) + ")");
-  });
   v.choice("camera", s.camera, {"side", "top", "front", "ee", "track", "free"},
            {"",
             "the named cameras of the shipped scenes, `track` (follows the end effector) or "
@@ -546,6 +386,7 @@ void visit_video(FieldVisitor& v, VideoSpec& s) {
   v.optional_number("force_scale", s.force_scale, Range::positive,
                     {"N/m", "force arrows: N per metre of arrow, one scale for the whole video",
                      "from the run's nominal peak at t = 0"});
+  v.check([&](const CheckContext& k) { k.report("video", check(s)); });
 }
 
 void check_name(const CheckContext& k, const Scenario& s) {
@@ -566,15 +407,6 @@ void check_name(const CheckContext& k, const Scenario& s) {
                   "' is reserved for a batch folder's own files (expected another name: not "
                   "report.md, plots, shard-*-of-*.json, a name starting with '.' or a *.part "
                   "temporary)");
-}
-
-// What the sampled loop can hold: a human delay of at most 1e7 steps of sim.dt.
-void check_delay(const CheckContext& k, const Scenario& s) {
-  if (s.human.delay / s.sim.dt > 1e7)
-    k.fail(k.node_at({"human", "delay"}),
-           "human.delay = " + fmt_short(s.human.delay) +
-               " s is more than 1e7 steps of sim.dt (expected delay <= " +
-               fmt_short(1e7 * s.sim.dt) + " s)");
 }
 
 }  // namespace
@@ -603,11 +435,10 @@ void visit_scenario(FieldVisitor& v, Scenario& s) {
   });
   v.section("human", {}, [&] { visit_human(v, s.human); });
   v.section("sim", {}, [&] { visit_sim(v, s.sim, s.dof()); });
+  v.check([&](const CheckContext& k) { k.report("", check(static_cast<const SimSetup&>(s))); });
   v.section("metrics", {}, [&] { visit_metrics(v, s.metrics, s.sim.duration); });
-  v.check([&](const CheckContext& k) { check_ref_h_schedule(k, s); });
-  v.check([&](const CheckContext& k) { check_delay(k, s); });
-  v.check([&](const CheckContext& k) { check_human_model(k, s); });
-  v.check([&](const CheckContext& k) { check_sharing(k, s); });
+  v.check([&](const CheckContext& k) { k.report("human", check_delay(s.human, s.sim.dt)); });
+  v.check([&](const CheckContext& k) { k.report("controller", check(s.controller, s.sim.dt)); });
   v.section("video", {}, [&] { visit_video(v, s.video); });
   v.loader_key(kSweepKey, "map", {"", "dotted key -> list of values (see below)", "none"});
 }

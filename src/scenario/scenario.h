@@ -5,26 +5,15 @@
 // human_models/human_spec.h, sim/sim_spec.h); the scenario only composes them, so the
 // dependencies run one way: scenario -> controllers, human_models, sim, never back.
 #pragma once
-#include <optional>
 #include <string>
 
 #include "controllers/controller_spec.h"
 #include "controllers/game.h"
 #include "human_models/human_spec.h"
+#include "render/video_spec.h"
 #include "sim/sim_spec.h"
 
 namespace phrisim {
-
-struct VideoSpec {
-  bool enabled = false;
-  int width = 640;
-  int height = 480;
-  double fps = 30;
-  std::string camera = "side";
-  std::string backend = "osmesa";  // osmesa | egl
-  std::string quality = "default";
-  std::optional<double> force_scale;  // N per metre of force arrow; none: from the run's peak
-};
 
 // The sim room's part (plant, task, sim, metrics; dof(), output_dt()) comes from SimSetup.
 struct Scenario : SimSetup {

@@ -10,35 +10,23 @@
 namespace phrisim {
 
 long whole_steps(double duration, double dt, const char* what) {
-  const double steps = duration / dt;
-  const double rounded = std::round(steps);
-  if (!(rounded >= 1) || std::abs(steps - rounded) > 1e-9 * std::max(1.0, steps))
+  if (!whole_multiple(duration, dt))  // the grid test of the loader's check_step_grid
     throw InputError(std::string(what) + " is not a whole number of steps (" +
                      std::to_string(duration) + " / " + std::to_string(dt) + ")");
-  return static_cast<long>(rounded);
+  return std::lround(duration / dt);
 }
 
 std::vector<RefChange> ref_h_changes(const SimSetup& sc) {
   if (sc.task.ref_h_schedule.empty()) return {};
-  const long steps = whole_steps(sc.sim.duration, sc.sim.dt, "sim.duration");
+  (void)whole_steps(sc.sim.duration, sc.sim.dt, "sim.duration");
+  throw_problems("", check_ref_h_schedule(sc));
   std::vector<RefChange> changes;
   Vec in_force = sc.task.ref_h;
-  long prev = 0;
-  for (size_t i = 0; i < sc.task.ref_h_schedule.size(); ++i) {
-    const auto& [t, r] = sc.task.ref_h_schedule[i];
-    const std::string what = "task.ref_h_schedule[" + std::to_string(i) + "]";
-    if (r.size() != sc.task.ref_h.size() || !r.allFinite())
-      throw InputError(what + ": ref_h must be a finite vector of " +
-                       std::to_string(sc.task.ref_h.size()) + " entries");
-    const long k = std::isfinite(t) ? ref_h_schedule_step(t, sc.sim.dt) : -1;
-    if (!(k > prev && k < steps))
-      throw InputError(what + ": time " + std::to_string(t) +
-                       " must fall on a step after the previous entry's and before the last");
-    prev = k;
+  for (const auto& [t, r] : sc.task.ref_h_schedule) {
     if (r.size() == in_force.size() &&
         std::memcmp(r.data(), in_force.data(), sizeof(double) * r.size()) == 0)
       continue;
-    changes.push_back({k, r});
+    changes.push_back({ref_h_schedule_step(t, sc.sim.dt), r});
     in_force = r;
   }
   return changes;

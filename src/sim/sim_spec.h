@@ -11,6 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include "common/grid.h"
+#include "common/problem.h"
 #include "common/reference.h"
 #include "common/types.h"
 #include "controllers/game.h"
@@ -82,5 +84,20 @@ struct SimSetup {
   int dof() const { return plant.dof(); }
   double output_dt() const { return sim.output_dt > 0 ? sim.output_dt : sim.dt; }
 };
+
+// The sim room's checks (sim_check.cc), each constraint written once; keys are paths from the
+// top of a scenario ("sim.dt", "task.ref_h_schedule[0][0]"), since a SimSetup is its top-level
+// blocks. The loader reports the first problem at its key; the engines and the loop throw it.
+// duration, dt and output_dt (0 = dt) on one grid of at most 1e8 steps.
+Problems check_step_grid(const SimSpec& s);
+// The task axes: in 1 DOF `axis` (x, y, z) and `axes` agree; else `axes` names `dof` distinct
+// axes of x, y, z, rx, ry, rz.
+Problems check_axes(const SimSpec& s, int dof);
+Problems check_sensor(const SensorSpec& s);
+// task.ref_h_schedule on the step grid: each entry a finite target of ref_h's size taking
+// effect at its own step in [1, duration / dt - 1], in increasing order.
+Problems check_ref_h_schedule(const SimSetup& s);
+// All of the above, in this order.
+Problems check(const SimSetup& s);
 
 }  // namespace phrisim

@@ -509,12 +509,14 @@ std::string error_of(const VideoSpec& spec, const Scenario& sc = cart_scenario()
 TEST(VideoRecorder, OddSizeIsRejectedWithAClearError) {
   VideoSpec spec = small_spec();
   spec.width = 241;
-  EXPECT_NE(error_of<InputError>(spec).find("odd"), std::string::npos);
+  EXPECT_NE(error_of<InputError>(spec).find("video.width must be even (got 241"),
+            std::string::npos);
   spec = small_spec();
   spec.height = 181;
   const std::string e = error_of<InputError>(spec);
-  EXPECT_NE(e.find("240x181"), std::string::npos) << e;
-  EXPECT_NE(e.find("video.width/height"), std::string::npos) << e;
+  EXPECT_NE(e.find("video.height must be even (got 181; H.264 in yuv420p needs even sizes)"),
+            std::string::npos)
+      << e;
 }
 
 TEST(VideoRecorder, UnknownCameraIsRejectedNamingTheCamerasThereAre) {

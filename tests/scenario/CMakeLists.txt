@@ -1,2 +1,2 @@
-phrisim_test(test_scenario test_scenario.cc test_fields.cc)
+phrisim_test(test_scenario test_scenario.cc test_fields.cc test_room_checks.cc)
 target_link_libraries(test_scenario PRIVATE phrisim_scenario)

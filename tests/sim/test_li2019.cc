@@ -135,7 +135,7 @@ TEST(Li2019, SharingUpdatePeriodIsOnTheStepGrid) {
   } catch (const InputError& e) {
     EXPECT_NE(
         std::string(e.what()).find("x.yaml:2:39: error: controller.sharing.update_period must "
-                                   "be a whole multiple of sim.dt"),
+                                   "be a whole multiple of the time step dt"),
         std::string::npos)
         << e.what();
   }
@@ -146,7 +146,7 @@ TEST(Li2019, SharingNeedsANashGame) {
     load_scenario_text("extends: " + kDir + "s1.yaml\ncontroller: {type: cgt}\n", "x.yaml");
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("controller.sharing needs controller.type: ncgt"),
+    EXPECT_NE(std::string(e.what()).find("controller.sharing needs type: ncgt"),
               std::string::npos)
         << e.what();
   }

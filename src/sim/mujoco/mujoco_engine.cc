@@ -15,12 +15,7 @@ using Mat6 = Eigen::Matrix<double, 6, 6>;
 
 // The task axes of the scenario: sim.axis in 1 DOF, sim.axes otherwise.
 std::vector<std::string> task_axis_names(const SimSetup& sc) {
-  const int n = sc.dof();
-  if (n == 1) return {sc.sim.axis};
-  if (static_cast<int>(sc.sim.axes.size()) != n)
-    throw InputError("sim.axes: error: needs " + std::to_string(n) + " names for plant.dof = " +
-                     std::to_string(n) + " (got " + std::to_string(sc.sim.axes.size()) + ")");
-  return sc.sim.axes;
+  return sc.dof() == 1 ? std::vector<std::string>{sc.sim.axis} : sc.sim.axes;
 }
 
 // Index of a task axis name in [x, y, z, rx, ry, rz].
@@ -28,8 +23,7 @@ int axis_index(const std::string& name) {
   static const std::array<const char*, 6> names = {"x", "y", "z", "rx", "ry", "rz"};
   for (int i = 0; i < 6; ++i)
     if (name == names[static_cast<size_t>(i)]) return i;
-  throw InputError("sim.axes: error: unknown axis '" + name +
-                   "' for the mujoco engine (expected x, y, z, rx, ry or rz)");
+  throw std::logic_error("axis_index: '" + name + "' passed check_axes");
 }
 
 std::string fmt_list(const Vec& x) {
@@ -80,16 +74,6 @@ Eigen::Vector3d small_rotation(const Eigen::Matrix3d& R) {
   return 0.5 * Eigen::Vector3d(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
 }
 
-void check_sensor(const SensorSpec& s) {
-  auto need = [](bool ok, const char* what) {
-    if (!ok) throw InputError(std::string("sim.sensor.") + what);
-  };
-  need(std::isfinite(s.noise_std) && s.noise_std >= 0, "noise_std: error: must be >= 0 (N)");
-  need(std::isfinite(s.bias), "bias: error: must be finite (N)");
-  need(std::isfinite(s.filter_tau) && s.filter_tau >= 0, "filter_tau: error: must be >= 0 (s)");
-  need(std::isfinite(s.deadband) && s.deadband >= 0, "deadband: error: must be >= 0 (N)");
-}
-
 }  // namespace
 
 MujocoEngine::MujocoEngine(std::shared_ptr<const MujocoScene> scene, const SimSetup& sc,
@@ -103,16 +87,14 @@ MujocoEngine::MujocoEngine(std::shared_ptr<const MujocoScene> scene, const SimSe
   if (!scene_) throw RunError("mujoco engine: no scene");
   install_mujoco_handlers();
   ScopedMujocoMessages route(messages_);
-  check_sensor(sensor_);
+  throw_problems("", check_sensor(sensor_));
   n_ = sc.dof();
+  throw_problems("", check_axes(sc.sim, n_));  // then axis_index finds each, once
   const std::vector<std::string> names = task_axis_names(sc);
   std::vector<int> index;
   axes_text_.clear();
   for (const std::string& a : names) {
-    const int i = axis_index(a);
-    if (std::find(index.begin(), index.end(), i) != index.end())
-      throw InputError("sim.axes: error: axis '" + a + "' appears twice");
-    index.push_back(i);
+    index.push_back(axis_index(a));
     axes_text_ += (axes_text_.empty() ? "" : ", ") + a;
   }
   if (sc.task.z0.size() != 2 * n_ || !sc.task.z0.allFinite())

@@ -1,3 +1,3 @@
-# expect: 3:10 needs human.fit
+# expect: 3:10 human.model: ioc needs fit
 human:
   model: ioc
