@@ -25,7 +25,7 @@ Problems check(const SwitchingSpec& s, bool switching) {
     return {{"blend", "blend must be >= 0 (got " + fmt_double(s.blend) + ")"}};
   if (switching && s.human_leads == s.robot_leads)
     return {{"robot_leads",
-             "human_leads and robot_leads must differ to switch (both are " +
+             "human_leads and robot_leads must differ with type: switching (both are " +
                  std::string(to_string(s.human_leads)) + "; nothing to switch)",
              {"human_leads"}}};
   return {};

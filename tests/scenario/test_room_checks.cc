@@ -177,15 +177,13 @@ TEST(RoomProblemsInFiles, AreReportedAtTheKeyTheyName) {
   expect_at("controller:\n  energy_tank: {max: 1, initial: 1.5}\n", "2:34",
             "controller.energy_tank.initial must be in [min, max]", "1.5}");
   // sim: a grid problem at duration (or dt when duration is not written)
-  expect_at("sim:\n  duration: 1.0005\n", "2:13", "sim.duration must be a whole number",
-            "1.0005");
+  expect_at("sim:\n  duration: 1.0005\n", "2:13", "sim.duration must be a whole number", "1.0005");
   expect_at("sim:\n  dt: 0.0003\n", "2:7", "sim.duration must be a whole number", "0.0003");
   // sim: an index path, to the time of the second schedule entry
   expect_at("task:\n  ref_h_schedule: [[0.9995, [0.5, 0]], [1, [0.6, 0]]]\n", "2:41",
             "task.ref_h_schedule[1] takes effect at the same step as entry 0", "1, [0.6");
   // video and human
-  expect_at("video:\n  width: 640\n  height: 481\n", "3:11", "video.height must be even",
-            "481");
+  expect_at("video:\n  width: 640\n  height: 481\n", "3:11", "video.height must be even", "481");
   expect_at("human:\n  delay: 20\nsim: {dt: 0.000001, duration: 1}\n", "2:10",
             "human.delay = 20 s is more than 1e7 steps", "20");
 }

@@ -146,8 +146,7 @@ TEST(Li2019, SharingNeedsANashGame) {
     load_scenario_text("extends: " + kDir + "s1.yaml\ncontroller: {type: cgt}\n", "x.yaml");
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("controller.sharing needs type: ncgt"),
-              std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("controller.sharing needs type: ncgt"), std::string::npos)
         << e.what();
   }
 }
