@@ -9,18 +9,8 @@ namespace phrisim {
 
 namespace {
 
-void check_sensor(const SensorSpec& s) {
-  auto need = [](bool ok, const char* what) {
-    if (!ok) throw InputError(std::string("sim.sensor.") + what);
-  };
-  need(std::isfinite(s.noise_std) && s.noise_std >= 0, "noise_std: error: must be >= 0 (N)");
-  need(std::isfinite(s.bias), "bias: error: must be finite (N)");
-  need(std::isfinite(s.filter_tau) && s.filter_tau >= 0, "filter_tau: error: must be >= 0 (s)");
-  need(std::isfinite(s.deadband) && s.deadband >= 0, "deadband: error: must be >= 0 (N)");
-}
-
 const SensorSpec& checked(const SensorSpec& s) {
-  check_sensor(s);
+  throw_problems("", check_sensor(s));  // sim_check.cc, the one definition
   return s;
 }
 

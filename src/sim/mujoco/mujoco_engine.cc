@@ -17,12 +17,7 @@ using Mat6 = Eigen::Matrix<double, 6, 6>;
 
 // The task axes of the scenario: sim.axis in 1 DOF, sim.axes otherwise.
 std::vector<std::string> task_axis_names(const SimSetup& sc) {
-  const int n = sc.dof();
-  if (n == 1) return {sc.sim.axis};
-  if (static_cast<int>(sc.sim.axes.size()) != n)
-    throw InputError("sim.axes: error: needs " + std::to_string(n) + " names for plant.dof = " +
-                     std::to_string(n) + " (got " + std::to_string(sc.sim.axes.size()) + ")");
-  return sc.sim.axes;
+  return sc.dof() == 1 ? std::vector<std::string>{sc.sim.axis} : sc.sim.axes;
 }
 
 // Index of a task axis name in [x, y, z, rx, ry, rz].
@@ -30,8 +25,7 @@ int axis_index(const std::string& name) {
   static const std::array<const char*, 6> names = {"x", "y", "z", "rx", "ry", "rz"};
   for (int i = 0; i < 6; ++i)
     if (name == names[static_cast<size_t>(i)]) return i;
-  throw InputError("sim.axes: error: unknown axis '" + name +
-                   "' for the mujoco engine (expected x, y, z, rx, ry or rz)");
+  throw std::logic_error("axis_index: '" + name + "' passed check_axes");
 }
 
 std::string fmt_list(const Vec& x) {
@@ -74,13 +68,11 @@ MujocoEngine::MujocoEngine(std::shared_ptr<const MujocoScene> scene, const SimSe
 }
 
 std::vector<int> MujocoEngine::parse_axes(const SimSetup& sc) {
+  throw_problems("", check_axes(sc.sim, n_));  // then axis_index finds each, once
   std::vector<int> index;
   axes_text_.clear();
   for (const std::string& a : task_axis_names(sc)) {
-    const int i = axis_index(a);
-    if (std::find(index.begin(), index.end(), i) != index.end())
-      throw InputError("sim.axes: error: axis '" + a + "' appears twice");
-    index.push_back(i);
+    index.push_back(axis_index(a));
     axes_text_ += (axes_text_.empty() ? "" : ", ") + a;
   }
   return index;
