@@ -105,6 +105,22 @@ void move_into_place(const fs::path& tmp, const fs::path& final_dir) {
   fs::remove_all(old, ec);
 }
 
+namespace {
+// A point folder goes in one atomic step: renamed to its `.old-` sibling, then removed. Removed
+// in place, a kill part-way could leave its summary.json (the completion claim --resume
+// trusts) without the trajectory that remove_all happened to delete first.
+void remove_point_folder(const fs::path& final_dir) {
+  const fs::path old = point_old_dir(final_dir);
+  remove_tree(old);
+  std::error_code ec;
+  if (fs::exists(fs::symlink_status(final_dir, ec))) {
+    fs::rename(final_dir, old, ec);
+    if (ec) throw RunError("cannot move " + final_dir.string() + " aside: " + ec.message());
+  }
+  remove_tree(old);
+}
+}  // namespace
+
 void prepare_output_dir(const fs::path& dir, const std::string& source_file,
                         const std::vector<std::string>& folders, bool keep_listed) {
   const std::string source = canonical_source(source_file);
@@ -138,9 +154,8 @@ void prepare_output_dir(const fs::path& dir, const std::string& source_file,
   const std::set<std::string> wanted(folders.begin(), folders.end());
   for (const std::string& f : earlier) {
     if (keep_listed && wanted.count(f)) continue;
-    remove_tree(dir / f);
+    remove_point_folder(dir / f);
     remove_tree(point_tmp_dir(dir / f));
-    remove_tree(point_old_dir(dir / f));
   }
   remove_stale_temporaries(dir);
 }
