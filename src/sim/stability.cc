@@ -84,6 +84,11 @@ SampledLoop restrict_to(const SampledLoop& L, const std::vector<int>& dofs) {
   return r;
 }
 
+// Equal sizes and entries (Eigen's == asserts equal sizes; groups may differ in size).
+bool equal(const Mat& a, const Mat& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() && a == b;
+}
+
 // The precomputed ZOH of one group, so the search does one exponential per group.
 struct Prepared {
   SampledLoop L;
@@ -98,7 +103,8 @@ std::vector<Prepared> prepare(const SampledLoop& L) {
     p.L = groups.size() == 1 ? L : restrict_to(L, g);
     // A group equal to an earlier one (x, y, z of a diagonal task) has its eigenvalues.
     const bool seen = std::any_of(out.begin(), out.end(), [&](const Prepared& q) {
-      return q.L.A == p.L.A && q.L.B == p.L.B && q.L.K_h == p.L.K_h && q.L.K_r == p.L.K_r;
+      return equal(q.L.A, p.L.A) && equal(q.L.B, p.L.B) && equal(q.L.K_h, p.L.K_h) &&
+             equal(q.L.K_r, p.L.K_r);
     });
     if (seen) continue;
     ZohSystem d = zoh_discretise(p.L.A, p.L.B, p.L.dt);
@@ -421,7 +427,7 @@ PositiveRealResult positive_real_check(const Mat& A, const Mat& B, const Mat& K_
   for (const auto& g : coupled_groups(L)) {
     SampledLoop q = g.size() == static_cast<size_t>(B.cols()) ? L : restrict_to(L, g);
     const bool seen = std::any_of(groups.begin(), groups.end(), [&](const SampledLoop& o) {
-      return o.A == q.A && o.B == q.B && o.K_r == q.K_r;
+      return equal(o.A, q.A) && equal(o.B, q.B) && equal(o.K_r, q.K_r);
     });
     if (!seen) groups.push_back(std::move(q));
   }
