@@ -26,7 +26,7 @@ if(PHRISIM_FUZZ)
     message(FATAL_ERROR "PHRISIM_FUZZ needs clang: CC=clang-14 CXX=clang++-14 (see scripts/fuzz.sh)")
   endif()
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
-                      -fno-sanitize-recover=undefined -g)
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -20,8 +20,11 @@ for tool in clang-14 clang++-14; do
   command -v "$tool" >/dev/null || { echo "fuzz: $tool missing (apt-get install clang-14 libclang-rt-14-dev)" >&2; exit 2; }
 done
 
+# OSS-Fuzz's flags: -O1 and line tables only (reports keep file:line; a quarter less compile
+# CPU than -O2 -g on the Eigen-heavy units). NDEBUG as before, so Eigen's asserts stay off.
 CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$build" -DPHRISIM_FUZZ=ON \
-  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPHRISIM_BUILD_BENCH=OFF >/dev/null
+  -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -gline-tables-only -DNDEBUG" \
+  -DCMAKE_C_FLAGS="-O1 -gline-tables-only -DNDEBUG" -DPHRISIM_BUILD_BENCH=OFF >/dev/null
 cmake --build "$build" -j "$jobs" --target fuzz_all
 
 # Longest input each target tries: a scenario file is a few kB, a URDF ~6.5 kB, a CSV many rows.
