@@ -41,41 +41,58 @@ Mat implied_human_cost(const Mat& A, const Mat& B, const Mat& Ph, const Mat& L_r
 
 namespace {
 
-// The forgetting-weighted information matrix of a regressor and its scaled conditioning.
+// The forgetting-weighted information matrix of a regressor and its scaled conditioning. The
+// work vectors are members: a sample costs no allocation.
 class Information {
  public:
-  Information(Eigen::Index m, bool directional) : I_(Mat::Zero(m, m)), directional_(directional) {}
+  Information(Eigen::Index m, bool directional)
+      : I_(Mat::Zero(m, m)), Iphi_(m), d_(m), S_(m, m), directional_(directional) {}
   void add(const Vec& phi, double lambda) {
-    forget(I_, phi, lambda, directional_);
+    forget(I_, phi, lambda, directional_, Iphi_);
     I_.noalias() += phi * phi.transpose();
   }
   // Forgetting of an information matrix before the sample phi: uniform (I *= lambda) or
   // directional (a fraction 1 - lambda of the information along I phi, the direction the new
-  // sample informs, is removed; the other directions keep theirs).
-  static void forget(Mat& I, const Vec& phi, double lambda, bool directional) {
-    if (lambda == 1) return;
+  // sample informs, is removed; the other directions keep theirs). Iphi: work space, I phi
+  // on return when directional; returns phi' I phi (0 when there was nothing to forget).
+  static double forget(Mat& I, const Vec& phi, double lambda, bool directional, Vec& Iphi) {
+    if (lambda == 1) return 0;
     if (!directional) {
       I *= lambda;
-      return;
+      return 0;
     }
-    const Vec Iphi = I * phi;
+    Iphi.noalias() = I * phi;
     const double q = phi.dot(Iphi);
     if (q > 0) I.noalias() -= ((1 - lambda) / q) * Iphi * Iphi.transpose();
+    return q;
   }
   // Smallest over largest eigenvalue of D^-1/2 I D^-1/2 (D = diag I); 0 when a regressor
-  // never moved.
+  // never moved. 3 x 3 (one DOF): the closed form (its eigenvalues' error is ~1e-15 of the
+  // largest, far below identifiable_rcond's range); otherwise the iterative solver.
   double rcond() const {
-    const Vec d = I_.diagonal();
-    if (!(d.minCoeff() > 0)) return 0;
-    const Vec r = d.cwiseSqrt().cwiseInverse();
-    const Mat S = r.asDiagonal() * I_ * r.asDiagonal();
-    const Vec ev = Eigen::SelfAdjointEigenSolver<Mat>(S, Eigen::EigenvaluesOnly).eigenvalues();
-    const double hi = ev.maxCoeff();
-    return hi > 0 ? std::max(0.0, ev.minCoeff()) / hi : 0.0;
+    d_ = I_.diagonal();
+    if (!(d_.minCoeff() > 0)) return 0;
+    d_ = d_.cwiseSqrt().cwiseInverse();
+    S_.noalias() = d_.asDiagonal() * I_ * d_.asDiagonal();
+    double lo = 0, hi = 0;
+    if (S_.rows() == 3) {
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+      es.computeDirect(Eigen::Matrix3d(S_), Eigen::EigenvaluesOnly);
+      lo = es.eigenvalues().minCoeff();
+      hi = es.eigenvalues().maxCoeff();
+    } else {
+      const Vec ev = Eigen::SelfAdjointEigenSolver<Mat>(S_, Eigen::EigenvaluesOnly).eigenvalues();
+      lo = ev.minCoeff();
+      hi = ev.maxCoeff();
+    }
+    return hi > 0 ? std::max(0.0, lo) / hi : 0.0;
   }
 
  private:
   Mat I_;
+  Vec Iphi_;
+  mutable Vec d_;
+  mutable Mat S_;
   bool directional_;
 };
 
@@ -161,70 +178,94 @@ class Rls : public LazyEstimator {
       : LazyEstimator(spec, s.A.rows() + 1),
         directional_(spec.directional),
         jump_k_(spec.jump_threshold) {
-    const Eigen::Index ns = s.A.rows(), n = s.B.cols();
-    P_ = spec.initial_covariance * Mat::Identity(ns + 1, ns + 1);
-    H_ = Mat::Identity(ns + 1, ns + 1) / spec.initial_covariance;
+    const Eigen::Index ns = s.A.rows(), n = s.B.cols(), m = ns + 1;
+    P_ = spec.initial_covariance * Mat::Identity(m, m);
+    H_ = Mat::Identity(m, m) / spec.initial_covariance;
     trace_max_ = P_.trace();
     p_max_ = spec.initial_covariance;
-    theta_ = Mat(ns + 1, n);  // u' = phi' theta, phi = [-z; 1]
+    theta_ = Mat(m, n);  // u' = phi' theta, phi = [-z; 1]
     theta_.topRows(ns) = s.prior_K.transpose();
     theta_.bottomRows(1) = (s.prior_K * s.prior_s).transpose();
-    phi_ = Vec(ns + 1);
+    phi_ = Vec(m);
+    w_ = Vec(m);
+    g_ = Vec(m);
+    err_ = Eigen::RowVectorXd(n);
   }
   void add(double, const Vec& z, const Vec& u_h, const Vec& u_r, const Vec&) override {
     const Eigen::Index ns = theta_.rows() - 1, n = theta_.cols();
     if (!finite_all(z, u_h, u_r, ns, n)) return;
     phi_.head(ns) = -z;
     phi_(ns) = 1.0;
-    const Eigen::RowVectorXd err = u_h.transpose() - phi_.transpose() * theta_;
+    err_ = u_h.transpose();
+    err_.noalias() -= phi_.transpose() * theta_;
     // A jump of the intercept (the human changed its target): the prediction error far above
     // its running level (the mean square error over the last ~20 samples, jumps left out).
-    const double e2 = err.squaredNorm() / static_cast<double>(n);
+    const double e2 = err_.squaredNorm() / static_cast<double>(n);
     const double floor = 1e-12 * (1 + u_h.squaredNorm());
     const bool jump = jump_k_ > 0 && samples() > 0 && e2 > jump_k_ * jump_k_ * (mse_ + floor);
     if (jump)
       ++jumps_;
     else
       mse_ = samples() == 0 ? e2 : 0.95 * mse_ + 0.05 * e2;
-    if (directional_) {
-      // Information form: H (prior included) forgets along the sample's direction only, so
-      // nothing winds up at rest; theta moves by H^-1 phi err.
-      Information::forget(H_, phi_, lambda_, true);
-      if (jump) {  // c forgets everything, K_h keeps what it knew
-        Mat P = H_.ldlt().solve(Mat::Identity(ns + 1, ns + 1));
-        P.row(ns).setZero();
-        P.col(ns).setZero();
-        P(ns, ns) = p_max_;
-        H_ = P.ldlt().solve(Mat::Identity(ns + 1, ns + 1));
-        H_ = 0.5 * (H_ + H_.transpose()).eval();
-      }
-      H_.noalias() += phi_ * phi_.transpose();
-      const Vec g = H_.ldlt().solve(phi_);
-      theta_.noalias() += g * err;
-    } else {
-      if (jump) {
-        P_.row(ns).setZero();
-        P_.col(ns).setZero();
-        P_(ns, ns) = p_max_;
-      }
-      const Vec Pphi = P_ * phi_;
-      const Vec g = Pphi / (lambda_ + phi_.dot(Pphi));
-      Mat Pn = (P_ - g * Pphi.transpose()) / lambda_;
-      // Wind-up guard: uniform forgetting makes P grow as lambda^-k in the directions the data
-      // no longer excite (at rest); its eigenvalues are then held at the initial covariance.
-      if (lambda_ < 1 && Pn.trace() > trace_max_) {
-        const Eigen::SelfAdjointEigenSolver<Mat> es(0.5 * (Pn + Pn.transpose()));
-        const Vec ev = es.eigenvalues().cwiseMin(p_max_);
-        Pn = es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
-      }
-      theta_.noalias() += g * err;
-      P_ = 0.5 * (Pn + Pn.transpose());
-    }
+    if (directional_)
+      directional_step(jump);
+    else
+      uniform_step(jump);
     sampled(phi_);
   }
   EstimatorKind kind() const override { return EstimatorKind::rls; }
 
  private:
+  // H (prior included) forgets along the sample's direction only, so nothing winds up at rest.
+  // Kept in covariance form too (P = H^-1, rank-one updates: no factorisation per sample); H
+  // is carried for the forgetting's weight q = phi' H phi.
+  void directional_step(bool jump) {
+    const Eigen::Index ns = theta_.rows() - 1;
+    const double q = Information::forget(H_, phi_, lambda_, true, w_);
+    // Sherman-Morrison of H - (1 - l)/q (H phi)(H phi)': P + (1 - l)/(l q) phi phi'.
+    if (q > 0) P_.noalias() += ((1 - lambda_) / (lambda_ * q)) * phi_ * phi_.transpose();
+    if (jump) {  // c forgets everything, K_h keeps what it knew
+      P_.row(ns).setZero();
+      P_.col(ns).setZero();
+      P_(ns, ns) = p_max_;
+      H_ = P_.ldlt().solve(Mat::Identity(ns + 1, ns + 1));
+      H_ = 0.5 * (H_ + H_.transpose()).eval();
+    }
+    H_.noalias() += phi_ * phi_.transpose();
+    // Data: P - (P phi)(P phi)' / (1 + phi' P phi); theta moves by P_new phi err.
+    w_.noalias() = P_ * phi_;
+    const double s = 1 + phi_.dot(w_);
+    g_ = w_ / s;
+    P_.noalias() -= g_ * w_.transpose();
+    symmetrise(P_);
+    theta_.noalias() += g_ * err_;
+  }
+  void uniform_step(bool jump) {
+    const Eigen::Index ns = theta_.rows() - 1;
+    if (jump) {
+      P_.row(ns).setZero();
+      P_.col(ns).setZero();
+      P_(ns, ns) = p_max_;
+    }
+    w_.noalias() = P_ * phi_;
+    g_ = w_ / (lambda_ + phi_.dot(w_));
+    P_.noalias() -= g_ * w_.transpose();
+    P_ /= lambda_;
+    // Wind-up guard: uniform forgetting makes P grow as lambda^-k in the directions the data
+    // no longer excite (at rest); its eigenvalues are then held at the initial covariance.
+    if (lambda_ < 1 && P_.trace() > trace_max_) {
+      const Eigen::SelfAdjointEigenSolver<Mat> es(0.5 * (P_ + P_.transpose()));
+      const Vec ev = es.eigenvalues().cwiseMin(p_max_);
+      P_ = es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
+    }
+    theta_.noalias() += g_ * err_;
+    symmetrise(P_);
+  }
+  // 0.5 (P + P') in place, no temporary.
+  static void symmetrise(Mat& P) {
+    for (Eigen::Index j = 0; j < P.cols(); ++j)
+      for (Eigen::Index i = j + 1; i < P.rows(); ++i) P(i, j) = P(j, i) = 0.5 * (P(i, j) + P(j, i));
+  }
   void fill(HumanEstimate& e) const override {
     const Eigen::Index ns = theta_.rows() - 1;
     e.K_h = theta_.topRows(ns).transpose();
@@ -238,7 +279,8 @@ class Rls : public LazyEstimator {
   long jumps_ = 0;
   double trace_max_ = 0, p_max_ = 0;
   Mat P_, H_, theta_;
-  Vec phi_;
+  Vec phi_, w_, g_;  // the regressor, work space, the gain
+  Eigen::RowVectorXd err_;
 };
 
 class Observer : public LazyEstimator {
