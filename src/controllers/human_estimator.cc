@@ -23,6 +23,10 @@ const char* to_string(EstimatorKind k) {
 Vec law_setpoint(const Mat& K, const Vec& c) {
   const Eigen::Index n = K.rows();
   Vec s = Vec::Zero(K.cols());
+  if (n == 1 && std::isfinite(K(0, 0)) && K(0, 0) != 0) {  // what the 1 x 1 QR computes
+    s(0) = c(0) / K(0, 0);
+    return s;
+  }
   const Mat Kx = K.leftCols(n);
   const Eigen::ColPivHouseholderQR<Mat> qr(Kx);
   if (qr.rank() == n)
@@ -41,13 +45,25 @@ Mat implied_human_cost(const Mat& A, const Mat& B, const Mat& Ph, const Mat& L_r
 
 namespace {
 
+// Eigen types of an m-regressor estimator: m = Dynamic in general, 3 (one DOF, z in R^2 plus
+// the intercept) fixed-size, so a sample's small products run unrolled and allocation-free.
+template <int M>
+using MatOf = Eigen::Matrix<double, M, M>;
+template <int M>
+using VecOf = Eigen::Matrix<double, M, 1>;
+
 // The forgetting-weighted information matrix of a regressor and its scaled conditioning. The
 // work vectors are members: a sample costs no allocation.
+template <int M>
 class Information {
  public:
-  Information(Eigen::Index m, bool directional)
-      : I_(Mat::Zero(m, m)), Iphi_(m), d_(m), S_(m, m), directional_(directional) {}
-  void add(const Vec& phi, double lambda) {
+  Information(Eigen::Index m, bool directional) : directional_(directional) {
+    I_.setZero(m, m);
+    Iphi_.setZero(m);
+    d_.setZero(m);
+    S_.setZero(m, m);
+  }
+  void add(const VecOf<M>& phi, double lambda) {
     forget(I_, phi, lambda, directional_, Iphi_);
     I_.noalias() += phi * phi.transpose();
   }
@@ -55,7 +71,8 @@ class Information {
   // directional (a fraction 1 - lambda of the information along I phi, the direction the new
   // sample informs, is removed; the other directions keep theirs). Iphi: work space, I phi
   // on return when directional; returns phi' I phi (0 when there was nothing to forget).
-  static double forget(Mat& I, const Vec& phi, double lambda, bool directional, Vec& Iphi) {
+  static double forget(MatOf<M>& I, const VecOf<M>& phi, double lambda, bool directional,
+                       VecOf<M>& Iphi) {
     if (lambda == 1) return 0;
     if (!directional) {
       I *= lambda;
@@ -81,7 +98,8 @@ class Information {
       lo = es.eigenvalues().minCoeff();
       hi = es.eigenvalues().maxCoeff();
     } else {
-      const Vec ev = Eigen::SelfAdjointEigenSolver<Mat>(S_, Eigen::EigenvaluesOnly).eigenvalues();
+      const auto ev =
+          Eigen::SelfAdjointEigenSolver<MatOf<M>>(S_, Eigen::EigenvaluesOnly).eigenvalues();
       lo = ev.minCoeff();
       hi = ev.maxCoeff();
     }
@@ -89,10 +107,10 @@ class Information {
   }
 
  private:
-  Mat I_;
-  Vec Iphi_;
-  mutable Vec d_;
-  mutable Mat S_;
+  MatOf<M> I_;
+  VecOf<M> Iphi_;
+  mutable VecOf<M> d_;
+  mutable MatOf<M> S_;
   bool directional_;
 };
 
@@ -134,7 +152,8 @@ bool finite_all(const Vec& z, const Vec& u_h, const Vec& u_r, Eigen::Index ns, E
 
 // What rls and observer share: the information matrix of their regressor, the sample count,
 // and the estimate filled in from the parameters only when asked after new samples.
-class LazyEstimator : public HumanEstimator {
+template <int M>
+class LazyEstimatorOf : public HumanEstimator {
  public:
   const HumanEstimate& estimate() const final {
     if (dirty_) {
@@ -148,12 +167,12 @@ class LazyEstimator : public HumanEstimator {
   }
 
  protected:
-  LazyEstimator(const EstimatorSpec& spec, Eigen::Index regressors)
+  LazyEstimatorOf(const EstimatorSpec& spec, Eigen::Index regressors)
       : lambda_(spec.forgetting),
         tol_(spec.identifiable_rcond),
         info_(regressors, spec.directional) {}
   // A sample with regressor phi went into the parameters: the estimate is stale.
-  void sampled(const Vec& phi) {
+  void sampled(const VecOf<M>& phi) {
     info_.add(phi, lambda_);
     ++samples_;
     dirty_ = true;
@@ -166,30 +185,36 @@ class LazyEstimator : public HumanEstimator {
 
  private:
   double tol_;
-  Information info_;
+  Information<M> info_;
   long samples_ = 0;
   mutable HumanEstimate est_;
   mutable bool dirty_ = true;
 };
+using LazyEstimator = LazyEstimatorOf<Eigen::Dynamic>;
 
-class Rls : public LazyEstimator {
+// M regressors (M = 2n + 1), N = n outputs: Dynamic, or fixed for one DOF (3, 1).
+template <int M, int N>
+class Rls : public LazyEstimatorOf<M> {
+  using Base = LazyEstimatorOf<M>;
+  using Base::lambda_;
+  using Base::sampled;
+  using Base::samples;
+
  public:
   Rls(const EstimatorSpec& spec, const EstimatorSetup& s)
-      : LazyEstimator(spec, s.A.rows() + 1),
-        directional_(spec.directional),
-        jump_k_(spec.jump_threshold) {
+      : Base(spec, s.A.rows() + 1), directional_(spec.directional), jump_k_(spec.jump_threshold) {
     const Eigen::Index ns = s.A.rows(), n = s.B.cols(), m = ns + 1;
-    P_ = spec.initial_covariance * Mat::Identity(m, m);
-    H_ = Mat::Identity(m, m) / spec.initial_covariance;
+    P_ = spec.initial_covariance * MatOf<M>::Identity(m, m);
+    H_ = MatOf<M>::Identity(m, m) / spec.initial_covariance;
     trace_max_ = P_.trace();
     p_max_ = spec.initial_covariance;
-    theta_ = Mat(m, n);  // u' = phi' theta, phi = [-z; 1]
+    theta_.setZero(m, n);  // u' = phi' theta, phi = [-z; 1]
     theta_.topRows(ns) = s.prior_K.transpose();
     theta_.bottomRows(1) = (s.prior_K * s.prior_s).transpose();
-    phi_ = Vec(m);
-    w_ = Vec(m);
-    g_ = Vec(m);
-    err_ = Eigen::RowVectorXd(n);
+    phi_.setZero(m);
+    w_.setZero(m);
+    g_.setZero(m);
+    err_.setZero(n);
   }
   void add(double, const Vec& z, const Vec& u_h, const Vec& u_r, const Vec&) override {
     const Eigen::Index ns = theta_.rows() - 1, n = theta_.cols();
@@ -221,14 +246,14 @@ class Rls : public LazyEstimator {
   // is carried for the forgetting's weight q = phi' H phi.
   void directional_step(bool jump) {
     const Eigen::Index ns = theta_.rows() - 1;
-    const double q = Information::forget(H_, phi_, lambda_, true, w_);
+    const double q = Information<M>::forget(H_, phi_, lambda_, true, w_);
     // Sherman-Morrison of H - (1 - l)/q (H phi)(H phi)': P + (1 - l)/(l q) phi phi'.
     if (q > 0) P_.noalias() += ((1 - lambda_) / (lambda_ * q)) * phi_ * phi_.transpose();
     if (jump) {  // c forgets everything, K_h keeps what it knew
       P_.row(ns).setZero();
       P_.col(ns).setZero();
       P_(ns, ns) = p_max_;
-      H_ = P_.ldlt().solve(Mat::Identity(ns + 1, ns + 1));
+      H_ = P_.ldlt().solve(MatOf<M>::Identity(ns + 1, ns + 1));
       H_ = 0.5 * (H_ + H_.transpose()).eval();
     }
     H_.noalias() += phi_ * phi_.transpose();
@@ -254,15 +279,15 @@ class Rls : public LazyEstimator {
     // Wind-up guard: uniform forgetting makes P grow as lambda^-k in the directions the data
     // no longer excite (at rest); its eigenvalues are then held at the initial covariance.
     if (lambda_ < 1 && P_.trace() > trace_max_) {
-      const Eigen::SelfAdjointEigenSolver<Mat> es(0.5 * (P_ + P_.transpose()));
-      const Vec ev = es.eigenvalues().cwiseMin(p_max_);
+      const Eigen::SelfAdjointEigenSolver<MatOf<M>> es(0.5 * (P_ + P_.transpose()));
+      const VecOf<M> ev = es.eigenvalues().cwiseMin(p_max_);
       P_ = es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
     }
     theta_.noalias() += g_ * err_;
     symmetrise(P_);
   }
   // 0.5 (P + P') in place, no temporary.
-  static void symmetrise(Mat& P) {
+  static void symmetrise(MatOf<M>& P) {
     for (Eigen::Index j = 0; j < P.cols(); ++j)
       for (Eigen::Index i = j + 1; i < P.rows(); ++i) P(i, j) = P(j, i) = 0.5 * (P(i, j) + P(j, i));
   }
@@ -278,9 +303,10 @@ class Rls : public LazyEstimator {
   double mse_ = 0;
   long jumps_ = 0;
   double trace_max_ = 0, p_max_ = 0;
-  Mat P_, H_, theta_;
-  Vec phi_, w_, g_;  // the regressor, work space, the gain
-  Eigen::RowVectorXd err_;
+  MatOf<M> P_, H_;
+  Eigen::Matrix<double, M, N> theta_;
+  VecOf<M> phi_, w_, g_;  // the regressor, work space, the gain
+  Eigen::Matrix<double, 1, N> err_;
 };
 
 class Observer : public LazyEstimator {
@@ -420,7 +446,9 @@ std::unique_ptr<HumanEstimator> make_human_estimator(const EstimatorSpec& spec,
   check_setup(spec, setup);
   switch (spec.kind) {
     case EstimatorKind::rls:
-      return std::make_unique<Rls>(spec, setup);
+      if (setup.A.rows() == 2 && setup.B.cols() == 1)
+        return std::make_unique<Rls<3, 1>>(spec, setup);  // one DOF: fixed-size
+      return std::make_unique<Rls<Eigen::Dynamic, Eigen::Dynamic>>(spec, setup);
     case EstimatorKind::observer:
       return std::make_unique<Observer>(spec, setup);
     case EstimatorKind::force:
