@@ -134,6 +134,54 @@ TEST(Estimator, UniformForgettingRlsEqualsWeightedLeastSquares) {
   EXPECT_LT(rls_against_batch_ls(d, spec, row2(10, 1), v2(0.2, 0)), 1e-9);
 }
 
+TEST(Estimator, TwoDofRlsEqualsBatchLeastSquares) {
+  // Two DOF (the general-size path; one DOF runs on fixed-size types): directional RLS with
+  // lambda = 1 is the ridge least-squares solution, each output column on the same regressor.
+  const Mat I2 = Mat::Identity(2, 2);
+  const PlantStateSpace ss = plant_state_space({10 * I2, 25 * I2, Mat::Zero(2, 2)});
+  Mat K(2, 4), Kr(2, 4);
+  K << 40, 5, 12, 1, -3, 30, 2, 9;
+  Kr << 30, 0, 10, 0, 0, 20, 0, 8;
+  Vec s(4), sr(4);
+  s << 1, -0.5, 0, 0;
+  sr << 0.5, 0.2, 0, 0;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> nd(0, 1);
+  Samples d;
+  Vec z = Vec::Zero(4);
+  for (int k = 0; k < 3000; ++k) {
+    const double t = k * 1e-3;
+    Vec uh = -K * (z - s), ur = -Kr * (z - sr);
+    uh(0) += 0.5 * nd(rng);
+    uh(1) += 0.5 * nd(rng);
+    ur(0) += 2 * std::sin(3.1 * t);
+    ur(1) += 2 * std::sin(7.3 * t + 1);
+    d.z.push_back(z);
+    d.uh.push_back(uh);
+    d.ur.push_back(ur);
+    z += 1e-3 * (ss.A * z + ss.B * (uh + ur));
+  }
+  EstimatorSpec spec;
+  spec.forgetting = 1.0;
+  spec.jump_threshold = 0;
+  spec.initial_covariance = 1e2;
+  EstimatorSetup setup;
+  setup.A = ss.A;
+  setup.B = ss.B;
+  setup.prior_K = Mat::Constant(2, 4, 1.0);
+  setup.prior_s = Vec::Zero(4);
+  auto est = make_human_estimator(spec, setup);
+  for (size_t i = 0; i < d.z.size(); ++i) est->add(i * 1e-3, d.z[i], d.uh[i], d.ur[i]);
+  Mat theta0(5, 2);
+  theta0 << setup.prior_K.transpose(), (setup.prior_K * setup.prior_s).transpose();
+  const Mat ls = batch_ls(d, 1.0, spec.initial_covariance, theta0);
+  const HumanEstimate& e = est->estimate();
+  Mat theta(5, 2);
+  theta << e.K_h.transpose(), e.c.transpose();
+  EXPECT_LT((theta - ls).norm() / ls.norm(), 1e-9);
+  EXPECT_TRUE(e.identifiable);
+}
+
 TEST(Estimator, RlsRecoversANoiseFreeLawAndItsSetPoint) {
   const Mat K = row2(40, 12), Kr = row2(30, 10);
   const Samples d = run(kPaper, K, v2(1, 0), Kr, v2(0.5, 0), 3000, 0.0);
