@@ -1,11 +1,11 @@
 #include "runner/safety.h"
 
-#include <cmath>
 #include <numbers>
 
 #include "common/error.h"
 #include "runner/from_scenario.h"
 #include "runner/runner.h"
+#include "sim/force_sensor.h"
 
 namespace phrisim {
 
@@ -25,9 +25,7 @@ SampledLoop scenario_sampled_loop(const Scenario& sc, const Mat& K_r, const Huma
   L.delay_steps = human.delay_steps();
   L.lag_pole = human.lag_pole();
   L.sensor_lag = sc.sim.engine == "mujoco";
-  L.sensor_gain = L.sensor_lag && sc.sim.sensor.filter_tau > 0
-                      ? -std::expm1(-sc.sim.dt / sc.sim.sensor.filter_tau)
-                      : 1.0;
+  L.sensor_gain = L.sensor_lag ? ForceSensor::filter_gain(sc.sim.sensor, sc.sim.dt) : 1.0;
   return L;
 }
 

@@ -16,10 +16,14 @@ const SensorSpec& checked(const SensorSpec& s) {
 
 }  // namespace
 
+double ForceSensor::filter_gain(const SensorSpec& spec, double dt) {
+  return spec.filter_tau > 0 ? -std::expm1(-dt / spec.filter_tau) : 1.0;
+}
+
 ForceSensor::ForceSensor(const SensorSpec& spec, int n, double dt)
     : spec_(checked(spec)),
       noise_(spec.seed),
-      gain_(spec.filter_tau > 0 ? -std::expm1(-dt / spec.filter_tau) : 1.0),
+      gain_(filter_gain(spec, dt)),
       filtered_(Vec::Zero(n)),
       out_(Vec::Zero(n)) {}
 

@@ -25,6 +25,8 @@ class ForceSensor {
   int dof() const { return static_cast<int>(out_.size()); }
   // The filter's gain per step, 1 - exp(-dt / filter_tau); 1 without a filter.
   double filter_gain() const { return gain_; }
+  // The same for a sensor of `spec` read every dt seconds (the stability analysis's lag).
+  static double filter_gain(const SensorSpec& spec, double dt);
 
  private:
   SensorSpec spec_;
