@@ -43,15 +43,14 @@ std::optional<ControllerType> controller_type_from_string(std::string_view s) {
 PlantStateSpace plant_state_space(const Plant& plant) {
   const auto n = plant.M.rows();
   if (n < 1 || n > 6)
-    throw std::invalid_argument("plant.M must be n x n with 1 <= n <= 6 (got " + dims(plant.M) +
-                                ")");
-  require_size(plant.M, n, n, "plant.M");
-  require_size(plant.D, n, n, "plant.D");
-  require_size(plant.K, n, n, "plant.K");
+    throw std::invalid_argument("M must be n x n with 1 <= n <= 6 (got " + dims(plant.M) + ")");
+  require_size(plant.M, n, n, "M");
+  require_size(plant.D, n, n, "D");
+  require_size(plant.K, n, n, "K");
   const Eigen::LLT<Mat> M_llt(plant.M);
   if ((plant.M - plant.M.transpose()).norm() > 1e-12 * plant.M.norm() ||
       M_llt.info() != Eigen::Success)
-    throw std::invalid_argument("plant.M must be symmetric positive definite");
+    throw std::invalid_argument("M must be symmetric positive definite");
   const Mat Minv = M_llt.solve(Mat::Identity(n, n));
   PlantStateSpace ss;
   ss.A = Mat::Zero(2 * n, 2 * n);
@@ -75,14 +74,14 @@ Game make_game(const Plant& plant, const Weights& w, const Vec& ref_h, const Vec
   g.w.Qrr = or_zero(w.Qrr, ns, ns);
   g.w.Rhr = or_zero(w.Rhr, n, n);
   g.w.Rrh = or_zero(w.Rrh, n, n);
-  require_size(g.w.Qhh, ns, ns, "weights.Qhh");
-  require_size(g.w.Qhr, ns, ns, "weights.Qhr");
-  require_size(g.w.Qrh, ns, ns, "weights.Qrh");
-  require_size(g.w.Qrr, ns, ns, "weights.Qrr");
-  require_size(w.Rh, n, n, "weights.Rh");
-  require_size(w.Rr, n, n, "weights.Rr");
-  require_size(g.w.Rhr, n, n, "weights.Rhr");
-  require_size(g.w.Rrh, n, n, "weights.Rrh");
+  require_size(g.w.Qhh, ns, ns, "Qhh");
+  require_size(g.w.Qhr, ns, ns, "Qhr");
+  require_size(g.w.Qrh, ns, ns, "Qrh");
+  require_size(g.w.Qrr, ns, ns, "Qrr");
+  require_size(w.Rh, n, n, "Rh");
+  require_size(w.Rr, n, n, "Rr");
+  require_size(g.w.Rhr, n, n, "Rhr");
+  require_size(g.w.Rrh, n, n, "Rrh");
   if (ref_h.size() != ns)
     throw std::invalid_argument("ref_h must have " + std::to_string(ns) + " entries (got " +
                                 std::to_string(ref_h.size()) + ")");

@@ -80,22 +80,26 @@ TEST(Game, MakeGameNamesTheBadMatrix) {
       f();
       ADD_FAILURE() << "no throw, expected " << needle;
     } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+      // The math object's name; the scenario's key paths are the loader's.
+      const std::string m = e.what();
+      EXPECT_EQ(m.rfind(needle + " must", 0), 0u) << m;
+      EXPECT_EQ(m.find("weights."), std::string::npos) << m;
+      EXPECT_EQ(m.find("plant."), std::string::npos) << m;
     }
   };
   Weights w = g.w;
   w.Qrr = Mat::Identity(3, 3);
-  expect_throw_naming([&] { make_game(p, w, g.ref_h, g.ref_r); }, "weights.Qrr");
+  expect_throw_naming([&] { make_game(p, w, g.ref_h, g.ref_r); }, "Qrr");
   w = g.w;
   w.Rh = Mat::Identity(2, 2);
-  expect_throw_naming([&] { make_game(p, w, g.ref_h, g.ref_r); }, "weights.Rh");
+  expect_throw_naming([&] { make_game(p, w, g.ref_h, g.ref_r); }, "Rh");
   expect_throw_naming([&] { make_game(p, g.w, Vec::Zero(3), g.ref_r); }, "ref_h");
   Plant bad = p;
   bad.D = Mat::Zero(2, 2);
-  expect_throw_naming([&] { make_game(bad, g.w, g.ref_h, g.ref_r); }, "plant.D");
+  expect_throw_naming([&] { make_game(bad, g.w, g.ref_h, g.ref_r); }, "D");
   bad = p;
   bad.M(0, 0) = -1;
-  expect_throw_naming([&] { make_game(bad, g.w, g.ref_h, g.ref_r); }, "plant.M");
+  expect_throw_naming([&] { make_game(bad, g.w, g.ref_h, g.ref_r); }, "M");
 }
 
 TEST(Game, CombineWeightsAppendixForm) {
