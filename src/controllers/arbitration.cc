@@ -64,16 +64,6 @@ AlphaSource AlphaSource::constant(double alpha) {
 }
 
 AlphaSource AlphaSource::schedule(std::vector<std::pair<double, double>> points) {
-  if (points.empty()) throw InputError("alpha: a schedule needs at least one point");
-  for (size_t i = 0; i < points.size(); ++i) {
-    const auto [t, a] = points[i];
-    if (!std::isfinite(t) || !(a > 0 && a < 1))
-      throw InputError("alpha schedule [" + std::to_string(i) +
-                       "]: expected a finite time and alpha in (0, 1)");
-    if (i > 0 && !(t > points[i - 1].first))
-      throw InputError("alpha schedule [" + std::to_string(i) +
-                       "]: schedule times must increase strictly");
-  }
   AlphaSource s;
   s.kind_ = Kind::schedule;
   s.lo_ = s.hi_ = points.front().second;

@@ -17,8 +17,8 @@ namespace phrisim {
 class AlphaSource {
  public:
   static AlphaSource constant(double alpha);
-  // Piecewise linear through [[t, alpha], ...] (times strictly increasing, alpha in (0, 1)),
-  // held constant before the first and after the last point. Throws InputError otherwise.
+  // Piecewise linear through [[t, alpha], ...], held constant before the first and after the
+  // last point: a non-empty schedule check(ControllerSpec) accepts (alpha_source checks it).
   static AlphaSource schedule(std::vector<std::pair<double, double>> points);
   // d alpha/dt = gain * (e . u_h_prev), e the unit vector from ref_r's to ref_h's position part
   // (1 DOF: sign(ref_h - ref_r); zero when they coincide), limited to +-rate_limit, forward

@@ -70,9 +70,39 @@ Problems on_grid(const std::string& key, double period, double dt, const std::st
            {fallback}}};
 }
 
+// What AlphaSource::schedule interpolates: finite times, strictly increasing, alpha in (0, 1).
+Problems check_alpha_schedule(const std::vector<std::pair<double, double>>& points) {
+  for (size_t i = 0; i < points.size(); ++i) {
+    const std::string p = "alpha[" + std::to_string(i) + "]";
+    const auto [t, a] = points[i];
+    if (!std::isfinite(t)) return {{p + "[0]", p + ": the time must be finite"}};
+    if (!(a > 0 && a < 1))
+      return {{p + "[1]", p + ": alpha must be in (0, 1) (got " + fmt_double(a) + ")"}};
+    if (i > 0 && !(t > points[i - 1].first))
+      return {{p + "[0]", p + ": schedule times must increase strictly"}};
+  }
+  return {};
+}
+
 }  // namespace
 
+Problems check(const EstimatorSpec& e) {
+  if (!(e.forgetting > 0 && e.forgetting <= 1))
+    return {{"forgetting", "forgetting must be in (0, 1] (got " + fmt_double(e.forgetting) + ")"}};
+  return {};
+}
+
+Problems check(const HumanModelSpec& h, int n) {
+  const size_t want = static_cast<size_t>(2 * n * n);
+  if (!h.prior_gain.empty() && h.prior_gain.size() != want)
+    return {{"prior.gain", "prior.gain must be n x 2n = " + std::to_string(n) + " x " +
+                               std::to_string(2 * n) + " (got " +
+                               std::to_string(h.prior_gain.size()) + " numbers)"}};
+  return {};
+}
+
 Problems check(const ControllerSpec& c, double dt) {
+  if (Problems p = check_alpha_schedule(c.alpha_schedule); !p.empty()) return p;
   const bool number_alpha = !c.switching && !c.arbitration.enabled && c.alpha_schedule.empty();
   if (c.arbitration.enabled && !c.alpha_schedule.empty())
     return {{"arbitration",

@@ -92,8 +92,11 @@ struct ControllerSpec {
 Problems check(const SwitchingSpec& s, bool switching = true);
 Problems check(const ArbitrationSpec& a);
 Problems check(const EnergyTankSpec& t);
-// Keys relative to the controller block: what type, alpha, arbitration, switching, sharing and
-// the human model allow together, and the update periods on the grid of the time step `dt`.
+// Keys relative to the human_model block: the prior gain's size for n DOF.
+Problems check(const HumanModelSpec& h, int n);
+// Keys relative to the controller block: the alpha schedule's shape, what type, alpha,
+// arbitration, switching, sharing and the human model allow together, and the update periods
+// on the grid of the time step `dt`.
 Problems check(const ControllerSpec& c, double dt);
 
 // The controller a switching rule runs at `alpha` (interface.md: the human leads iff

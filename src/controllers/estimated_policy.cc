@@ -55,8 +55,7 @@ EstimatedPolicy::EstimatedPolicy(const Game& truth, ControllerType type, double 
       throw RunError("human model: the prior gain (the LQR gain of Qrr, Rr): " + c.message);
     K0 = c.K;
   } else {
-    if (spec.prior_gain.size() != static_cast<size_t>(n * ns))
-      throw InputError("human model: prior.gain must hold " + std::to_string(n * ns) + " numbers");
+    throw_problems_of("human model", check(spec, n));
     K0 = gain_from_list(spec.prior_gain, n);
   }
   Vec s0 = spec.prior_ref_h;

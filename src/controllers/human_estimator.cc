@@ -87,7 +87,7 @@ void check_setup(const EstimatorSpec& spec, const EstimatorSetup& s) {
   if (s.prior_s.size() != ns) bad("the prior set-point must have 2n entries");
   if (!s.prior_K.allFinite() || !s.prior_s.allFinite()) bad("the prior has non-finite entries");
   if (!(s.dt > 0) || !std::isfinite(s.dt)) bad("dt must be positive");
-  if (!(spec.forgetting > 0 && spec.forgetting <= 1)) bad("forgetting must be in (0, 1]");
+  if (const Problems p = check(spec); !p.empty()) bad(p.front().message);
   if (!(spec.jump_threshold >= 0) || !std::isfinite(spec.jump_threshold))
     bad("jump_threshold must be >= 0");
   if (!(spec.initial_covariance > 0) || !std::isfinite(spec.initial_covariance))

@@ -32,6 +32,7 @@
 #include <memory>
 #include <string>
 
+#include "common/problem.h"
 #include "common/types.h"
 
 namespace phrisim {
@@ -54,6 +55,9 @@ struct EstimatorSpec {
   double force_gain = 0.001;  // force: k_f, m/(N s)
   double identifiable_rcond = 1e-6;
 };
+
+// Keys relative to the estimator block (controller_check.cc): forgetting in (0, 1].
+Problems check(const EstimatorSpec& e);
 
 // The law as estimated: u_h = -K_h z + c.
 struct HumanEstimate {

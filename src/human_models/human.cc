@@ -55,6 +55,15 @@ Problems check_delay(const HumanSpec& s, double dt) {
   return {};
 }
 
+Problems check_belief_prior(const BeliefSpec& b, int n) {
+  const std::vector<double>& g = b.prior_gain;
+  if (!g.empty() && g.size() != static_cast<size_t>(2 * n * n))
+    return {{"belief.prior.gain", "belief.prior.gain must be n x 2n = " + std::to_string(n) +
+                                      " x " + std::to_string(2 * n) + " (got " +
+                                      std::to_string(g.size()) + " numbers)"}};
+  return {};
+}
+
 double gain_scale_at(const HumanSpec& h, double t) {
   const auto& sch = h.gain_scale_schedule;
   if (sch.empty()) return h.gain_scale;
@@ -142,9 +151,7 @@ struct Human::Impl {
       if (!c.ok()) throw RunError("human.belief.prior: the LQR gain of Qhh, Rh: " + c.message);
       Kr0 = c.K;
     } else {
-      if (b.prior_gain.size() != static_cast<size_t>(n * ns))
-        throw InputError("human: error: human.belief.prior.gain must hold " +
-                         std::to_string(n * ns) + " numbers");
+      throw_problems("human", check_belief_prior(b, n));
       for (int i = 0; i < n; ++i)
         for (int j = 0; j < ns; ++j) Kr0(i, j) = b.prior_gain[static_cast<size_t>(i * ns + j)];
     }

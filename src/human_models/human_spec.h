@@ -70,5 +70,7 @@ struct FittedWeights {
 Problems check(const HumanSpec& s);
 // The delay against the time step dt: at most 1e7 steps (what the sampled loop can hold).
 Problems check_delay(const HumanSpec& s, double dt);
+// The belief's prior gain for n DOF (keys relative to the `human` block).
+Problems check_belief_prior(const BeliefSpec& b, int n);
 
 }  // namespace phrisim

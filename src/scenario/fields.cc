@@ -171,12 +171,7 @@ void visit_estimator(FieldVisitor& v, EstimatorSpec& e, int n,
                               : EstimatorKind::rls;
   v.number("forgetting", e.forgetting, Range::positive, Inf::no,
            {"", "per sample, in (0, 1]; rls, and the information matrix of `identifiable`"});
-  v.check([&](const CheckContext& k) {
-    if (e.forgetting > 1)
-      k.fail(k.node("forgetting"), std::string(owner) +
-                                       ".estimator.forgetting must be in (0, 1] (got " +
-                                       fmt_double(e.forgetting) + ")");
-  });
+  v.check([&](const CheckContext& k) { k.report(std::string(owner) + ".estimator", check(e)); });
   v.boolean("directional", e.directional,
             {"", "rls: forget only along the direction each sample informs (no wind-up at rest)"});
   v.number("initial_covariance", e.initial_covariance, Range::positive, Inf::no,
@@ -213,16 +208,9 @@ void visit_human_model(FieldVisitor& v, HumanModelSpec& h, const Scenario& sc) {
                   {"", "K_h, n rows of 2n: [[...], ...] (or one list, row by row)",
                    "the human's LQR gain with Qhh := Qrr, Rh := Rr"});
     v.check([&](const CheckContext& k) {
-      const YNode* g = k.node("gain");
-      if (g) {
-        if (h.prior_gain.size() != static_cast<size_t>(2 * n * n))
-          k.fail(g, "controller.human_model.prior.gain must be n x 2n = " + std::to_string(n) +
-                        " x " + std::to_string(2 * n) + " (got " +
-                        std::to_string(h.prior_gain.size()) + " numbers)");
-        return;
-      }
       // Not written: left empty (and out of the resolved YAML), the policy computes it.
-      h.prior_gain.clear();
+      if (!k.node("gain")) h.prior_gain.clear();
+      k.report("controller.human_model", check(h, n));
     });
   });
   v.section("estimator", {"", "how the robot estimates the human's law"},
@@ -269,10 +257,7 @@ void visit_belief(FieldVisitor& v, BeliefSpec& b, int n) {
                   {"", "K_r, n rows of 2n (or one list, row by row)",
                    "the robot's LQR gain with Qrr := Qhh, Rr := Rh"});
     v.check([&](const CheckContext& k) {
-      if (k.node("gain") && b.prior_gain.size() != static_cast<size_t>(2 * n * n))
-        k.fail(k.node("gain"), "human.belief.prior.gain must be n x 2n = " + std::to_string(n) +
-                                   " x " + std::to_string(2 * n) + " (got " +
-                                   std::to_string(b.prior_gain.size()) + " numbers)");
+      if (k.node("gain")) k.report("human", check_belief_prior(b, n));
     });
   });
   v.optional_section("estimator", b.estimator_written, {"", "how the human estimates the robot"},

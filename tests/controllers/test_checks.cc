@@ -7,19 +7,14 @@
 
 #include "controllers/arbitration.h"
 #include "controllers/controller_spec.h"
+#include "support/problems.h"
 #include "test_util.h"
 
 namespace phrisim {
 namespace {
 
 // The key of the one problem `p` holds, and that its message names no YAML path.
-std::string key_of(const Problems& p) {
-  EXPECT_EQ(p.size(), 1u);
-  if (p.empty()) return "<none>";
-  EXPECT_EQ(p[0].message.find("controller."), std::string::npos) << p[0].message;
-  EXPECT_EQ(p[0].message.find("sim."), std::string::npos) << p[0].message;
-  return p[0].key;
-}
+std::string key_of(const Problems& p) { return support::only_key_of(p, {"controller.", "sim."}); }
 
 TEST(ControllerChecks, DefaultsPass) {
   EXPECT_TRUE(check(SwitchingSpec{}).empty());
@@ -96,6 +91,36 @@ TEST(ControllerChecks, Combinations) {
   EXPECT_EQ(key_of(check(c, 0.001)), "human_model.source");
 }
 
+TEST(ControllerChecks, AlphaScheduleShape) {
+  ControllerSpec c;
+  c.alpha_schedule = {{0, 0.2}, {5, 0.8}};
+  EXPECT_TRUE(check(c, 0.001).empty());
+  c.alpha_schedule = {{0, 0.2}, {5, 1.5}};
+  EXPECT_EQ(key_of(check(c, 0.001)), "alpha[1][1]");
+  c.alpha_schedule = {{0, 0.2}, {5, 0.5}, {5, 0.8}};
+  EXPECT_EQ(key_of(check(c, 0.001)), "alpha[2][0]");
+  c.alpha_schedule = {{kInf, 0.2}};
+  EXPECT_EQ(key_of(check(c, 0.001)), "alpha[0][0]");
+}
+
+TEST(ControllerChecks, HumanModelAndEstimator) {
+  EXPECT_TRUE(check(EstimatorSpec{}).empty());
+  EstimatorSpec e;
+  e.forgetting = 1.0;  // plain RLS: the bound is closed
+  EXPECT_TRUE(check(e).empty());
+  for (double bad : {1.5, 0.0, -0.5, kInf}) {
+    e.forgetting = bad;
+    EXPECT_EQ(key_of(check(e)), "forgetting") << bad;
+  }
+  HumanModelSpec h;
+  EXPECT_TRUE(check(h, 1).empty());  // not written: the policy computes it
+  h.prior_gain = {30, 4.5};
+  EXPECT_TRUE(check(h, 1).empty());
+  EXPECT_EQ(key_of(check(h, 2)), "prior.gain");  // 2 DOF: 8 numbers
+  h.prior_gain = {1, 2, 3};
+  EXPECT_EQ(key_of(check(h, 1)), "prior.gain");
+}
+
 // The rule at t = 0, in one place: the human leads iff alpha >= threshold, with alpha clamped
 // to the law's bounds first.
 TEST(ControllerChecks, TypeAtStartIsTheSwitchingRule) {
@@ -141,6 +166,16 @@ TEST(ControllerChecks, PoliciesThrowTheCheckWithoutYamlPaths) {
   } catch (const InputError& e) {
     const std::string m = e.what();
     EXPECT_EQ(m.rfind("arbitration law: alpha_max must be >= alpha_min", 0), 0u) << m;
+  }
+  c = ControllerSpec{};
+  c.alpha_schedule = {{0, 0.2}, {5, 0.5}, {5, 0.8}};
+  try {
+    (void)make_robot_policy(c, g, 0.001, {}, {});
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind("controller spec: alpha[2]: schedule times must increase strictly", 0), 0u)
+        << m;
   }
 }
 

@@ -12,11 +12,13 @@
 #include "render/video_spec.h"
 #include "scenario/loader.h"
 #include "sim/sim_spec.h"
+#include "support/errors.h"
+#include "support/problems.h"
 
 namespace phrisim {
 namespace {
 
-std::string key_of(const Problems& p) { return p.empty() ? "<none>" : p.front().key; }
+using support::key_of;
 
 SimSetup setup() {
   SimSetup s;
@@ -91,6 +93,11 @@ TEST(HumanChecks, EachConstraintIsFlaggedAtItsKey) {
   h.delay = 20;
   EXPECT_TRUE(check_delay(h, 1e-5).empty());  // 2e6 steps
   EXPECT_EQ(key_of(check_delay(h, 1e-6)), "delay");
+  h = HumanSpec{};
+  EXPECT_TRUE(check_belief_prior(h.belief, 2).empty());  // not written: the LQR guess
+  h.belief.prior_gain = {30, 4.5};
+  EXPECT_TRUE(check_belief_prior(h.belief, 1).empty());
+  EXPECT_EQ(key_of(check_belief_prior(h.belief, 2)), "belief.prior.gain");
 }
 
 TEST(VideoChecks, EachConstraintIsFlaggedAtItsKey) {
@@ -129,12 +136,7 @@ TEST(ProblemText, QualifiesOrPrefixes) {
 }
 
 std::string error_of(const std::string& yaml) {
-  try {
-    (void)load_scenario_text(yaml, "t.yaml");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "<no error>";
+  return support::error_of([&] { (void)load_scenario_text(yaml, "t.yaml"); });
 }
 
 // The first line, the echoed source line and the caret line of an error.
@@ -176,6 +178,16 @@ TEST(RoomProblemsInFiles, AreReportedAtTheKeyTheyName) {
             "0.0015");
   expect_at("controller:\n  energy_tank: {max: 1, initial: 1.5}\n", "2:34",
             "controller.energy_tank.initial must be in [min, max]", "1.5}");
+  // controllers: the estimator and the prior gain of the human model (and of the belief)
+  expect_at(
+      "controller:\n  human_model:\n    source: estimated\n    estimator: {forgetting: 1.5}\n",
+      "4:29", "controller.human_model.estimator.forgetting must be in (0, 1] (got 1.5)", "1.5}");
+  expect_at("controller:\n  human_model:\n    prior: {gain: [1, 2, 3]}\n", "3:19",
+            "controller.human_model.prior.gain must be n x 2n = 1 x 2 (got 3 numbers)", "[1, 2");
+  expect_at("human:\n  belief:\n    source: estimated\n    estimator: {forgetting: 2}\n", "4:29",
+            "human.belief.estimator.forgetting must be in (0, 1]", "2}");
+  expect_at("human:\n  belief:\n    source: estimated\n    prior: {gain: [1]}\n", "4:19",
+            "human.belief.prior.gain must be n x 2n = 1 x 2 (got 1 numbers)", "[1]");
   // sim: a grid problem at duration (or dt when duration is not written)
   expect_at("sim:\n  duration: 1.0005\n", "2:13", "sim.duration must be a whole number", "1.0005");
   expect_at("sim:\n  dt: 0.0003\n", "2:7", "sim.duration must be a whole number", "0.0003");
