@@ -10,16 +10,15 @@
 
 #include "controllers/controllers.h"
 #include "sim/stability.h"
+#include "support/vec.h"
 
 namespace phrisim {
 namespace {
 
-Mat diag(std::initializer_list<double> v) {
-  Vec d(static_cast<Eigen::Index>(v.size()));
-  Eigen::Index i = 0;
-  for (double x : v) d(i++) = x;
-  return Mat(d.asDiagonal());
-}
+using support::diag;
+
+// The sampled loop's Nyquist frequency pi / dt (dt = 1 ms), up to which positive-real checks.
+constexpr double kNyquist = std::numbers::pi / 1e-3;
 
 Game six_dof_game() {
   const Plant p{diag({10, 10, 10, 0.5, 0.5, 0.5}), diag({25, 25, 25, 1.25, 1.25, 1.25}),
@@ -52,32 +51,27 @@ SampledLoop six_dof_loop(int delay_steps) {
   return L;
 }
 
-// What `phrisim stability` computes (stability_report), on the fast paths.
-void BM_Stability6Dof(benchmark::State& state) {
+// What `phrisim stability` computes (stability_report) on the loop of delay state.range(0):
+// the fast paths, or the dense ones they replaced (max_gain_scale by eigenvalues of the stacked
+// matrix in a grid + bisection, the positive-real check on the whole 6 x 6 G(jw)).
+template <bool Dense>
+void analyse(benchmark::State& state) {
   const SampledLoop L = six_dof_loop(static_cast<int>(state.range(0)));
   for (auto _ : state) {
     benchmark::DoNotOptimize(sampled_spectral_radius(L, 1.0));
-    benchmark::DoNotOptimize(max_gain_scale_sampled(L));
+    benchmark::DoNotOptimize(Dense ? max_gain_scale_sampled_dense(L) : max_gain_scale_sampled(L));
     benchmark::DoNotOptimize(max_gain_scale_continuous(L));
     benchmark::DoNotOptimize(continuous_eigenvalues(L, 1.0));
-    benchmark::DoNotOptimize(positive_real_check(L.A, L.B, L.K_r, 1e-3, std::numbers::pi / 1e-3));
+    benchmark::DoNotOptimize(Dense ? positive_real_check_dense(L.A, L.B, L.K_r, 1e-3, kNyquist)
+                                   : positive_real_check(L.A, L.B, L.K_r, 1e-3, kNyquist));
   }
 }
+
+void BM_Stability6Dof(benchmark::State& state) { analyse<false>(state); }
 BENCHMARK(BM_Stability6Dof)->Arg(0)->Arg(10)->Arg(50)->Unit(benchmark::kMillisecond);
 
-// The baseline: the same with the dense paths (max_gain_scale by eigenvalues of the stacked
-// matrix in a grid + bisection, the positive-real check on the whole 6 x 6 G(jw)).
-void BM_Stability6DofDense(benchmark::State& state) {
-  const SampledLoop L = six_dof_loop(static_cast<int>(state.range(0)));
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(sampled_spectral_radius(L, 1.0));
-    benchmark::DoNotOptimize(max_gain_scale_sampled_dense(L));
-    benchmark::DoNotOptimize(max_gain_scale_continuous(L));
-    benchmark::DoNotOptimize(continuous_eigenvalues(L, 1.0));
-    benchmark::DoNotOptimize(
-        positive_real_check_dense(L.A, L.B, L.K_r, 1e-3, std::numbers::pi / 1e-3));
-  }
-}
+// The baseline: the same with the dense paths.
+void BM_Stability6DofDense(benchmark::State& state) { analyse<true>(state); }
 BENCHMARK(BM_Stability6DofDense)->Arg(0)->Arg(10)->Arg(50)->Unit(benchmark::kMillisecond);
 
 // The parts, to see where the time goes (delay 50 steps).
@@ -89,11 +83,9 @@ void BM_Stability6DofPart(benchmark::State& state) {
     if (part == 1) benchmark::DoNotOptimize(max_gain_scale_sampled(L));
     if (part == 2) benchmark::DoNotOptimize(max_gain_scale_sampled_dense(L));
     if (part == 3) benchmark::DoNotOptimize(max_gain_scale_continuous(L));
-    if (part == 4)
-      benchmark::DoNotOptimize(positive_real_check(L.A, L.B, L.K_r, 1e-3, std::numbers::pi / 1e-3));
+    if (part == 4) benchmark::DoNotOptimize(positive_real_check(L.A, L.B, L.K_r, 1e-3, kNyquist));
     if (part == 5)
-      benchmark::DoNotOptimize(
-          positive_real_check_dense(L.A, L.B, L.K_r, 1e-3, std::numbers::pi / 1e-3));
+      benchmark::DoNotOptimize(positive_real_check_dense(L.A, L.B, L.K_r, 1e-3, kNyquist));
   }
 }
 // 0 spectral radius, 1 max_gain_scale (fast), 2 (dense), 3 continuous bound, 4 positive-real

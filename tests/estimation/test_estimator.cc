@@ -98,12 +98,33 @@ Mat batch_ls(const Samples& d, double lambda, double p0, const Mat& theta0) {
 
 const Loop kPaper(10, 25, 0, 0.001);
 
+// Every sample of `d`, 1 ms apart from t = 0.
+void feed(HumanEstimator& est, const Samples& d) {
+  for (size_t i = 0; i < d.z.size(); ++i) est.add(i * 1e-3, d.z[i], d.uh[i], d.ur[i]);
+}
+
+// The observer of the exactness tests, started at the true law: fast adaptation of Ph_est and
+// of the intercept, so that any error would move them.
+EstimatorSpec fast_observer() {
+  EstimatorSpec spec;
+  spec.kind = EstimatorKind::observer;
+  spec.gamma = 1e4;
+  spec.bias_gain = 1e3;
+  return spec;
+}
+
+// The true law K to 1e-9 and its set-point 1.
+void expect_law(const HumanEstimate& e, const Mat& K) {
+  EXPECT_LT((e.K_h - K).norm() / K.norm(), 1e-9) << e.K_h;
+  EXPECT_NEAR(e.s_h(0), 1.0, 1e-9);
+}
+
 // RLS from the prior (K0, s0) over the samples `d` against weighted batch least squares from
 // the same prior: the relative difference of the parameter vectors (K_h', c).
 double rls_against_batch_ls(const Samples& d, const EstimatorSpec& spec, const Mat& K0,
                             const Vec& s0) {
   auto est = make_human_estimator(spec, setup_for(kPaper, K0, s0));
-  for (size_t i = 0; i < d.z.size(); ++i) est->add(i * 1e-3, d.z[i], d.uh[i], d.ur[i]);
+  feed(*est, d);
   Mat theta0(3, 1);
   theta0 << K0.transpose(), K0 * s0;
   const Mat ls = batch_ls(d, spec.forgetting, spec.initial_covariance, theta0);
@@ -138,7 +159,7 @@ TEST(Estimator, RlsRecoversANoiseFreeLawAndItsSetPoint) {
   const Mat K = row2(40, 12), Kr = row2(30, 10);
   const Samples d = run(kPaper, K, v2(1, 0), Kr, v2(0.5, 0), 3000, 0.0);
   auto est = make_human_estimator({}, setup_for(kPaper, row2(10, 1), v2(0.5, 0)));
-  for (size_t i = 0; i < d.z.size(); ++i) est->add(i * 1e-3, d.z[i], d.uh[i], d.ur[i]);
+  feed(*est, d);
   const HumanEstimate& e = est->estimate();
   EXPECT_LT((e.K_h - K).norm() / K.norm(), 1e-5) << e.K_h;
   EXPECT_NEAR(e.s_h(0), 1.0, 1e-5);
@@ -158,7 +179,7 @@ TEST(Estimator, AtRestNothingIsIdentifiedAndTheEstimateStaysBounded) {
     spec.forgetting = 0.99;  // fast forgetting: without the guard P would grow as 0.99^-k
     const Mat K0 = row2(10, 1);
     auto est = make_human_estimator(spec, setup_for(kPaper, K0, v2(0, 0)));
-    for (size_t i = 0; i < d.z.size(); ++i) est->add(i * 1e-3, d.z[i], d.uh[i], d.ur[i]);
+    feed(*est, d);
     const HumanEstimate& e = est->estimate();
     EXPECT_FALSE(e.identifiable) << mode;
     EXPECT_TRUE(e.K_h.allFinite());
@@ -177,7 +198,7 @@ TEST_P(RlsModes, FollowsAMindChangeWithoutSpoilingTheGain) {
   EstimatorSpec spec;
   spec.directional = GetParam();
   auto est = make_human_estimator(spec, setup_for(kPaper, row2(10, 1), v2(0.5, 0)));
-  for (size_t i = 0; i < a.z.size(); ++i) est->add(i * 1e-3, a.z[i], a.uh[i], a.ur[i]);
+  feed(*est, a);
   EXPECT_NEAR(est->estimate().s_h(0), 1.0, 1e-5);
   Vec z = a.z.back();
   z = kPaper.step(z, a.uh.back() + a.ur.back());
@@ -199,15 +220,10 @@ TEST(Estimator, ObserverIsExactAtTheTrueLaw) {
   // stays 0 and Ph_est does not move.
   const Mat K = row2(40, 12), Kr = row2(30, 10);
   const Samples d = run(kPaper, K, v2(1, 0), Kr, v2(0.5, 0), 3000, 1.0);
-  EstimatorSpec spec;
-  spec.kind = EstimatorKind::observer;
-  spec.gamma = 1e4;
-  spec.bias_gain = 1e3;
-  auto est = make_human_estimator(spec, setup_for(kPaper, K, v2(1, 0)));
-  for (size_t i = 0; i < d.z.size(); ++i) est->add(i * 1e-3, d.z[i], d.uh[i], d.ur[i]);
+  auto est = make_human_estimator(fast_observer(), setup_for(kPaper, K, v2(1, 0)));
+  feed(*est, d);
   const HumanEstimate& e = est->estimate();
-  EXPECT_LT((e.K_h - K).norm() / K.norm(), 1e-9) << e.K_h;
-  EXPECT_NEAR(e.s_h(0), 1.0, 1e-9);
+  expect_law(e, K);
   // L_h = B' Ph (R_h = I) with Ph symmetric.
   EXPECT_LT((kPaper.B.transpose() * e.Ph - e.K_h).norm(), 1e-9);
   EXPECT_EQ(e.Ph(0, 1), e.Ph(1, 0));
@@ -219,13 +235,9 @@ TEST(Estimator, ObserverSetPointLawIsExactWhereverTheErrorIsCentred) {
   // re-based at each move), and the set-point is the true one (not counted twice).
   const Mat K = row2(40, 12), Kr = row2(30, 10);
   const Samples d = run(kPaper, K, v2(1, 0), Kr, v2(0.5, 0), 3000, 1.0);
-  EstimatorSpec spec;
-  spec.kind = EstimatorKind::observer;
-  spec.gamma = 1e4;
-  spec.bias_gain = 1e3;
   EstimatorSetup setup = setup_for(kPaper, K, v2(1, 0));
   setup.setpoint_law = true;
-  auto est = make_human_estimator(spec, setup);
+  auto est = make_human_estimator(fast_observer(), setup);
   for (size_t i = 0; i < d.z.size(); ++i) {
     const Vec centre = v2(i < 1000 ? 1.0 : (i < 2000 ? 0.3 : -2.0), 0);
     est->add(i * 1e-3, d.z[i], d.uh[i], d.ur[i], centre);
@@ -233,9 +245,7 @@ TEST(Estimator, ObserverSetPointLawIsExactWhereverTheErrorIsCentred) {
       EXPECT_NEAR(est->estimate().s_h(0), 1.0, 1e-9) << i;
     }
   }
-  const HumanEstimate& e = est->estimate();
-  EXPECT_LT((e.K_h - K).norm() / K.norm(), 1e-9) << e.K_h;
-  EXPECT_NEAR(e.s_h(0), 1.0, 1e-9);
+  expect_law(est->estimate(), K);
 }
 
 TEST(Estimator, ObserverConvergesToTheTrueGainUnderExcitation) {

@@ -14,6 +14,7 @@
 #include "io/ioc_csv.h"
 #include "runner/from_scenario.h"
 #include "scenario/ioc_fit_file.h"
+#include "support/errors.h"
 
 namespace phrisim {
 namespace {
@@ -254,15 +255,7 @@ TEST(IocStandardErrors, PaperVelocityWeightIsPoorlyDetermined) {
 }
 
 // ---- refusals ---------------------------------------------------------------------------
-template <class E>
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const E& e) {
-    return e.what();
-  }
-  return "<no error>";
-}
+using support::error_of;
 
 TEST(IocRefuses, FewerThan100Rows) {
   const Game g = test::identifiable_game_1dof();
@@ -270,7 +263,7 @@ TEST(IocRefuses, FewerThan100Rows) {
   IocData d;
   test::simulate(g, gains.K_h, gains.s_h, gains.K_r, gains.s_r, Vec::Zero(2), 99, 1e-3, {}, d);
   d.source = "short.csv";
-  const std::string msg = error_of<InputError>([&] { fit_ioc(d, g, ControllerType::cgt, 0.5); });
+  const std::string msg = error_of([&] { fit_ioc(d, g, ControllerType::cgt, 0.5); });
   EXPECT_NE(msg.find("99 rows, fewer than 100"), std::string::npos) << msg;
   EXPECT_NE(msg.find("short.csv"), std::string::npos) << msg;
 }
@@ -285,7 +278,7 @@ TEST(IocRefuses, StateThatDoesNotMove) {
   d.z.col(0).setConstant(1.0);
   d.u_h = Mat::Zero(500, 1);
   d.u_r.resize(500, 0);
-  const std::string msg = error_of<InputError>([&] { fit_ioc(d, g, ControllerType::lqr, 0.5); });
+  const std::string msg = error_of([&] { fit_ioc(d, g, ControllerType::lqr, 0.5); });
   EXPECT_NE(msg.find("does not vary"), std::string::npos) << msg;
 }
 
@@ -299,7 +292,7 @@ TEST(IocRefuses, CollinearStateComponents) {
   d.z.col(1) = 2 * d.z.col(0);  // v = 2 x exactly: K not determined
   d.u_h = -3 * d.z.col(0);
   d.u_r.resize(500, 0);
-  const std::string msg = error_of<InputError>([&] { fit_ioc(d, g, ControllerType::lqr, 0.5); });
+  const std::string msg = error_of([&] { fit_ioc(d, g, ControllerType::lqr, 0.5); });
   EXPECT_NE(msg.find("ill-conditioned"), std::string::npos) << msg;
 }
 
@@ -308,7 +301,7 @@ TEST(IocRefuses, DofMismatch) {
   const IocData d =
       exact_data(test::identifiable_game_1dof(),
                  solve_controller(test::identifiable_game_1dof(), ControllerType::lqr, 0.5));
-  const std::string msg = error_of<InputError>([&] { fit_ioc(d, g, ControllerType::lqr, 0.5); });
+  const std::string msg = error_of([&] { fit_ioc(d, g, ControllerType::lqr, 0.5); });
   EXPECT_NE(msg.find("1 DOF, the scenario 2"), std::string::npos) << msg;
 }
 
@@ -375,11 +368,11 @@ TEST(IocCsv, ErrorsPointAtFileLineColumn) {
   };
   for (const Case& c : cases) {
     const auto p = write_file(c.text.empty() ? "empty.csv" : "bad.csv", c.text);
-    const std::string msg = error_of<InputError>([&] { read_ioc_csv(p); });
+    const std::string msg = error_of([&] { read_ioc_csv(p); });
     EXPECT_NE(msg.find(c.expect), std::string::npos) << "got: " << msg << "\nfor:\n" << c.text;
   }
   const std::string msg =
-      error_of<InputError>([&] { read_ioc_csv(std::filesystem::path("/nonexistent/x.csv")); });
+      error_of([&] { read_ioc_csv(std::filesystem::path("/nonexistent/x.csv")); });
   EXPECT_NE(msg.find("/nonexistent/x.csv: error: cannot open"), std::string::npos) << msg;
 }
 
@@ -583,7 +576,7 @@ TEST(IocFitFile, ErrorsPointAtFileLineColumn) {
   };
   for (const Case& c : cases) {
     const auto p = write_file("f.yaml", c.text);
-    const std::string msg = error_of<InputError>([&] { read_ioc_fit(p); });
+    const std::string msg = error_of([&] { read_ioc_fit(p); });
     EXPECT_NE(msg.find(c.expect), std::string::npos) << "got: " << msg << "\nfor:\n" << c.text;
   }
   const IocFit ok = read_ioc_fit(write_file("f.yaml", "ioc:\n  weights: {Qhh: [1, 2], Rh: 3}\n"));
@@ -605,7 +598,7 @@ TEST(IocFitFile, ErrorsShowTheLineAndACaretUnderTheValue) {
   };
   for (const Case& c : cases) {
     const auto p = write_file("f.yaml", c.text);
-    const std::string msg = error_of<InputError>([&] { read_ioc_fit(p); });
+    const std::string msg = error_of([&] { read_ioc_fit(p); });
     SCOPED_TRACE(msg);
     std::istringstream lines(msg);
     std::string first, source, caret;

@@ -55,26 +55,35 @@ using test::kBeaconScene;
 using test::record_cart;
 using test::small_spec;
 
-// Pixels of the scene's yellow beacon (emissive 1, 0.9, 0): mean row and count.
-std::pair<double, int> beacon_rows(const RgbImage& img) {
-  double rows = 0;
-  int count = 0;
-  for (int y = 0; y < img.height; ++y) {
-    for (int x = 0; x < img.width; ++x) {
-      const uint8_t* p = img.px(x, y);
-      if (p[0] > 200 && p[1] > 170 && p[2] < 100) {
-        rows += y;
-        ++count;
-      }
-    }
-  }
-  return {count ? rows / count : -1, count};
-}
-
 // Whether pixel (x, y) lies in the strip chart's panel of a frame of this size.
 bool in_chart(const RgbImage& img, int x, int y) {
   const StripChart c(img.width, img.height, 1.0, 1.0);
   return x >= c.x() && x < c.x() + c.w() && y >= c.y() && y < c.y() + c.h();
+}
+
+// The pixels `accept` takes (outside the strip chart, whose lines share the markers' colours,
+// when `outside_chart`): their mean column, mean row (-1 when there are none) and count.
+struct Blob {
+  double col = -1, row = -1;
+  int count = 0;
+};
+template <class Pred>
+Blob blob(const RgbImage& img, Pred accept, bool outside_chart) {
+  double cols = 0, rows = 0;
+  Blob b;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x)
+      if (!(outside_chart && in_chart(img, x, y)) && accept(img.px(x, y)))
+        cols += x, rows += y, ++b.count;
+  if (b.count) b.col = cols / b.count, b.row = rows / b.count;
+  return b;
+}
+
+// Pixels of the scene's yellow beacon (emissive 1, 0.9, 0): mean row and count.
+std::pair<double, int> beacon_rows(const RgbImage& img) {
+  const Blob b = blob(
+      img, [](const uint8_t* p) { return p[0] > 200 && p[1] > 170 && p[2] < 100; }, false);
+  return {b.row, b.count};
 }
 
 // Mean absolute difference per channel of two frames outside the strip chart.
@@ -212,16 +221,24 @@ TEST_F(CartVideo, SnapshotPngDecodesAndIsTheFrameAtItsTime) {
   EXPECT_LT(best_diff, 4.0);
 }
 
-// Mean column and count of the pixels outside the strip chart (whose lines share the markers'
-// colours) that `is_marker` accepts.
+// Mean column and count of the pixels outside the strip chart that `is_marker` accepts.
 template <class Pred>
 std::pair<double, int> marker_columns(const RgbImage& img, Pred is_marker) {
-  double cols = 0;
-  int count = 0;
-  for (int y = 0; y < img.height; ++y)
-    for (int x = 0; x < img.width; ++x)
-      if (!in_chart(img, x, y) && is_marker(img.px(x, y))) cols += x, ++count;
-  return {count ? cols / count : -1, count};
+  const Blob b = blob(img, is_marker, true);
+  return {b.col, b.count};
+}
+
+// A recording of cart_scenario-like `sc` whose frame k at time t shows `sample(k, t)`, decoded.
+template <class MakeSample>
+DecodedVideo record_samples(const fs::path& out, const Scenario& sc, const VideoSpec& spec,
+                            MakeSample sample) {
+  {
+    VideoRecorder rec(spec, sc, out, {}, RecorderOptions{{}, 0});
+    const std::vector<double> times = VideoRecorder::frame_times(sc.sim.duration, spec.fps);
+    for (size_t k = 0; k < times.size(); ++k) rec.add_frame(sample(k, times[k]));
+    rec.finish();
+  }
+  return decode_file(out);
 }
 
 // The human's reference marker: a red sphere (0.92, 0.22, 0.18).
@@ -236,18 +253,11 @@ TEST(VideoRecorder, HumanMarkerFollowsTheTargetInForce) {
   const Scenario sc = cart_scenario();
   VideoSpec spec = small_spec();
   spec.fps = 2;
-  {
-    VideoRecorder rec(spec, sc, out, {}, RecorderOptions{{}, 0});
-    const std::vector<double> times = VideoRecorder::frame_times(sc.sim.duration, spec.fps);
-    ASSERT_EQ(times.size(), 2u);
-    for (size_t k = 0; k < times.size(); ++k) {
-      Sample s = cart_sample(times[k], 0.0, 0.0);
-      s.ref_h = (Vec(2) << (k == 0 ? 1.0 : -0.5), 0.0).finished();
-      rec.add_frame(s);
-    }
-    rec.finish();
-  }
-  const DecodedVideo v = decode_file(out);
+  const DecodedVideo v = record_samples(out, sc, spec, [](size_t k, double t) {
+    Sample s = cart_sample(t, 0.0, 0.0);
+    s.ref_h = (Vec(2) << (k == 0 ? 1.0 : -0.5), 0.0).finished();
+    return s;
+  });
   ASSERT_EQ(v.frames.size(), 2u);
   const auto [col0, n0] = red_marker_columns(v.frames[0]);
   const auto [col1, n1] = red_marker_columns(v.frames[1]);
@@ -275,18 +285,11 @@ TEST(VideoRecorder, EstimateMarkerIsDrawnAtTheRobotsEstimateOnlyWhenThereIsOne) 
   spec.width = 480;  // the marker is a 2.2 cm sphere: a few pixels at the small size
   spec.height = 360;
   spec.fps = 2;
-  {
-    VideoRecorder rec(spec, sc, out, {}, RecorderOptions{{}, 0});
-    const std::vector<double> times = VideoRecorder::frame_times(sc.sim.duration, spec.fps);
-    ASSERT_EQ(times.size(), 3u);
-    for (size_t k = 0; k < times.size(); ++k) {
-      Sample s = cart_sample(times[k], 0.0, 0.0);
-      if (k > 0) s.refh_est = (Vec(2) << (k == 1 ? 0.4 : -0.5), 0.0).finished();
-      rec.add_frame(s);
-    }
-    rec.finish();
-  }
-  const DecodedVideo v = decode_file(out);
+  const DecodedVideo v = record_samples(out, sc, spec, [](size_t k, double t) {
+    Sample s = cart_sample(t, 0.0, 0.0);
+    if (k > 0) s.refh_est = (Vec(2) << (k == 1 ? 0.4 : -0.5), 0.0).finished();
+    return s;
+  });
   ASSERT_EQ(v.frames.size(), 3u);
   EXPECT_LT(orange_marker_columns(v.frames[0]).second, 5) << "orange without an estimate";
   const auto [col1, n1] = orange_marker_columns(v.frames[1]);
@@ -392,14 +395,11 @@ TEST(VideoRecorder, AlphaIsChartedOnlyWhenItChanges) {
   const VideoSpec spec = small_spec();
   for (bool ramp : {false, true}) {
     const fs::path out = dir / (ramp ? "ramp.mp4" : "fixed.mp4");
-    VideoRecorder rec(spec, sc, out, {}, RecorderOptions{{}, 0});
-    for (double t : VideoRecorder::frame_times(sc.sim.duration, spec.fps)) {
+    const DecodedVideo v = record_samples(out, sc, spec, [&](size_t, double t) {
       Sample s = cart_sample(t, 0.2 * t, 5.0);
       s.alpha = ramp ? 0.2 + 0.6 * t : 0.5;
-      rec.add_frame(s);
-    }
-    rec.finish();
-    const DecodedVideo v = decode_file(out);
+      return s;
+    });
     const int green = pixels_near(v.frames.back(), StripChart::kAlpha, 45, true);
     if (ramp)
       EXPECT_GT(green, 20);

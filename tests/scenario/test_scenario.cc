@@ -12,6 +12,7 @@
 
 #include "common/error.h"
 #include "scenario/loader.h"
+#include "support/errors.h"
 
 namespace phrisim {
 namespace {
@@ -51,20 +52,7 @@ struct TempDir {
   }
 };
 
-// The message of the InputError `f` throws ("" and a test failure if it throws nothing).
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "not an InputError: " << e.what();
-    return {};
-  }
-  ADD_FAILURE() << "no error thrown";
-  return {};
-}
+using support::error_of;
 
 bool starts_with(const std::string& s, const std::string& prefix) {
   return s.compare(0, prefix.size(), prefix) == 0;

@@ -15,6 +15,7 @@
 #include "runner/runner.h"
 #include "scenario/loader.h"
 #include "sim/linear_engine.h"
+#include "support/errors.h"
 
 namespace phrisim {
 namespace {
@@ -105,14 +106,7 @@ TEST(MovingRefs, TableInterpolatesLinearlyAndHoldsItsEnds) {
   EXPECT_EQ(eval_ref(r, 9).v(1), 0.0);
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using support::error_of;
 
 TEST(MovingRefs, BadTablesNameFileLineAndColumn) {
   const fs::path bad_num = write_file("bad_num.csv", "t,x\n0,0\n1, oops\n");

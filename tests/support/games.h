@@ -6,15 +6,9 @@
 
 #include "controllers/controllers.h"
 #include "scenario/scenario.h"
+#include "support/vec.h"
 
 namespace phrisim::support {
-
-inline Vec vec(std::initializer_list<double> v) {
-  Vec out(static_cast<Eigen::Index>(v.size()));
-  Eigen::Index i = 0;
-  for (double x : v) out(i++) = x;
-  return out;
-}
 
 // Symmetric positive definite: D^1/2 (I + c S) D^1/2 with S a seeded symmetric coupling of
 // unit-size entries and c small enough to keep it well inside the cone.
