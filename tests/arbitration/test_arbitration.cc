@@ -119,8 +119,13 @@ TEST(Schedule, PiecewiseLinearAndHeldOutside) {
   EXPECT_EQ(s.update(6, 9.0, Vec()), 0.4);
   EXPECT_EQ(s.lo(), 0.2);
   EXPECT_EQ(s.hi(), 0.6);
-  EXPECT_THROW(AlphaSource::schedule({{1.0, 0.2}, {1.0, 0.3}}), InputError);
-  EXPECT_THROW(AlphaSource::schedule({{0.0, 1.2}}), InputError);
+  // A bad schedule is the controller check's (check(ControllerSpec)), which alpha_source runs.
+  const Game g = game_of(paper_scenario());
+  ControllerSpec c;
+  c.alpha_schedule = {{1.0, 0.2}, {1.0, 0.3}};
+  EXPECT_THROW(alpha_source(c, g, 1e-3), InputError);
+  c.alpha_schedule = {{0.0, 1.2}};
+  EXPECT_THROW(alpha_source(c, g, 1e-3), InputError);
 }
 
 // ---- arbitrated policy ---------------------------------------------------------------------
