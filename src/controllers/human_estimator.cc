@@ -20,6 +20,18 @@ const char* to_string(EstimatorKind k) {
   return "?";
 }
 
+const char* to_string(ObserverUpdate u) {
+  switch (u) {
+    case ObserverUpdate::gradient:
+      return "gradient";
+    case ObserverUpdate::normalised_gradient:
+      return "normalised_gradient";
+    case ObserverUpdate::least_squares:
+      return "least_squares";
+  }
+  return "?";
+}
+
 Vec law_setpoint(const Mat& K, const Vec& c) {
   const Eigen::Index n = K.rows();
   Vec s = Vec::Zero(K.cols());
@@ -247,7 +259,10 @@ class Observer : public LazyEstimator {
       : LazyEstimator(spec, s.A.rows() + 1),
         bias_gain_(spec.bias_gain),
         dt_(s.dt),
-        setpoint_law_(s.setpoint_law) {
+        setpoint_law_(s.setpoint_law),
+        update_(spec.update),
+        jump_k_(spec.jump_threshold),
+        p0_(spec.initial_covariance) {
     const Eigen::Index ns = s.A.rows(), n = s.B.cols();
     B_ = s.B;
     Rh_inv_ = s.R_h.size() == 0 ? Mat(Mat::Identity(n, n)) : Mat(s.R_h.inverse());
@@ -273,6 +288,15 @@ class Observer : public LazyEstimator {
     xh_ = Vec::Zero(ns);
     z_ref_last_ = Vec::Zero(ns);
     phi_ = Vec(ns + 1);
+    if (update_ == ObserverUpdate::least_squares) {
+      theta_ = Mat(ns + 1, n);  // u = psi' theta, psi = [-e; 1]: theta = [L'; cb']
+      theta_.topRows(ns) = s.prior_K.transpose();
+      theta_.bottomRows(1) = cb_.transpose();
+      H_ = Mat::Identity(ns + 1, ns + 1) / p0_;
+      Bd_pinv_ = Bd_.completeOrthogonalDecomposition().pseudoInverse();
+      PhiG_ = Phi_ - Gd_;
+      psi_prev_ = Vec(ns + 1);
+    }
   }
   void add(double, const Vec& z, const Vec& u_h, const Vec& u_r, const Vec& z_ref) override {
     const Eigen::Index ns = Ph_.rows(), n = B_.cols();
@@ -282,17 +306,29 @@ class Observer : public LazyEstimator {
       xh_ = z;  // the observer starts on the measured state
       have_x_ = true;
     }
-    const Mat L = Rh_inv_ * B_.transpose() * Ph_;
-    // A set-point law keeps its intercept when the centre of the error moves.
-    if (setpoint_law_) cb_.noalias() -= L * (zr - z_ref_last_);
-    const Vec e = z - zr;
+    const bool ls = update_ == ObserverUpdate::least_squares;
     const Vec xt = xh_ - z;  // observer error at t_k
-    const Vec uh_est = -L * e + cb_;
+    // least_squares: the last sample's step (in its own error coordinates) before re-basing.
+    if (ls && have_prev_) ls_step(-(Bd_pinv_ * (xt - PhiG_ * xt_prev_)));
+    const Mat L = ls ? Mat(theta_.topRows(ns).transpose()) : Mat(Rh_inv_ * B_.transpose() * Ph_);
+    // A set-point law keeps its intercept when the centre of the error moves.
+    if (setpoint_law_) rebase(L, zr - z_ref_last_);
+    const Vec e = z - zr;
+    const Vec uh_est = -L * e + (ls ? Vec(theta_.bottomRows(1).transpose()) : cb_);
     // Observer step (exact ZOH with z held), then the gradient steps at t_k's values.
     xh_ = Phi_ * xh_ + Bd_ * (u_r + uh_est) - Gd_ * xt;
-    Ph_.noalias() += dt_ * G_ * xt * e.transpose();
-    symmetrise();
-    if (bias_gain_ > 0) cb_.noalias() -= dt_ * bias_gain_ * (B_.transpose() * xt);
+    if (!ls) {
+      const double norm = update_ == ObserverUpdate::normalised_gradient ? 1 + e.squaredNorm() : 1;
+      Ph_.noalias() += (dt_ / norm) * G_ * xt * e.transpose();
+      symmetrise();
+      if (bias_gain_ > 0) cb_.noalias() -= dt_ * bias_gain_ * (B_.transpose() * xt);
+    } else {
+      xt_prev_ = xt;
+      psi_prev_.head(ns) = -e;
+      psi_prev_(ns) = 1.0;
+      uh_prev_ = uh_est;
+      have_prev_ = true;
+    }
     phi_.head(ns) = e;
     phi_(ns) = 1.0;
     z_ref_last_ = zr;
@@ -301,6 +337,46 @@ class Observer : public LazyEstimator {
   EstimatorKind kind() const override { return EstimatorKind::observer; }
 
  private:
+  // The recursive least-squares step of [L'; cb'] on the last sample's regressor psi and its
+  // effort error err = u_h - uh_est (from the observer's one-step prediction error), with
+  // directional forgetting and rls's intercept-jump detection (a new target resets c's
+  // covariance, L_h keeps what it knew).
+  void ls_step(const Vec& err) {
+    const Eigen::Index m = theta_.rows(), n = theta_.cols();
+    const double e2 = err.squaredNorm() / static_cast<double>(n);
+    const double floor = 1e-12 * (1 + (uh_prev_ + err).squaredNorm());
+    const bool jump = jump_k_ > 0 && ls_samples_ > 0 && e2 > jump_k_ * jump_k_ * (mse_ + floor);
+    if (jump)
+      ++jumps_;
+    else
+      mse_ = ls_samples_ == 0 ? e2 : 0.95 * mse_ + 0.05 * e2;
+    ++ls_samples_;
+    Information::forget(H_, psi_prev_, lambda_, true);
+    if (jump) {
+      Mat P = H_.ldlt().solve(Mat::Identity(m, m));
+      P.row(m - 1).setZero();
+      P.col(m - 1).setZero();
+      P(m - 1, m - 1) = p0_;
+      H_ = P.ldlt().solve(Mat::Identity(m, m));
+      H_ = 0.5 * (H_ + H_.transpose()).eval();
+    }
+    H_.noalias() += psi_prev_ * psi_prev_.transpose();
+    theta_.noalias() += H_.ldlt().solve(psi_prev_) * err.transpose();
+  }
+  // The error's centre moved by dz: the same law in the new coordinates (c_b -= L dz; for
+  // least_squares also the information, psi_new = M psi with M = [I, dz; 0, 1]).
+  void rebase(const Mat& L, const Vec& dz) {
+    if (update_ != ObserverUpdate::least_squares) {
+      cb_.noalias() -= L * dz;
+      return;
+    }
+    if (dz.isZero(0)) return;
+    const Eigen::Index ns = dz.size();
+    theta_.bottomRows(1) -= (L * dz).transpose();
+    Mat M = Mat::Identity(ns + 1, ns + 1);
+    M.topRightCorner(ns, 1) = dz;
+    H_ = M * H_ * M.transpose();
+  }
   Mat prior_ph(const Mat& K) const {
     const Eigen::Index ns = K.cols();
     // Solve R_h^-1 B' Ph = K on the actuated rows: B_a' Ph_a = R_h K (B_a square).
@@ -332,18 +408,29 @@ class Observer : public LazyEstimator {
   }
   void symmetrise() { Ph_ = sym_keep_actuated(Ph_); }
   void fill(HumanEstimate& e) const override {
-    const Mat L = Rh_inv_ * B_.transpose() * Ph_;
+    const bool ls = update_ == ObserverUpdate::least_squares;
+    const Eigen::Index ns = Ph_.rows();
+    const Mat L = ls ? Mat(theta_.topRows(ns).transpose()) : Mat(Rh_inv_ * B_.transpose() * Ph_);
     e.K_h = L;
-    e.c = L * z_ref_last_ + cb_;
+    e.c = L * z_ref_last_ + (ls ? Vec(theta_.bottomRows(1).transpose()) : cb_);
     e.s_h = law_setpoint(e.K_h, e.c);
-    e.Ph = Ph_;
+    e.Ph = ls ? prior_ph(L) : Ph_;
+    e.jumps = jumps_;
   }
   double bias_gain_, dt_;
   bool setpoint_law_;
+  ObserverUpdate update_;
+  double jump_k_, p0_;
   Mat B_, Rh_inv_, G_, Phi_, Bd_, Gd_, Ph_;
   std::vector<bool> actuated_;
   Vec cb_, xh_, z_ref_last_, phi_;
   bool have_x_ = false;
+  // least_squares: the parameters, their information, the last sample's values.
+  Mat theta_, H_, Bd_pinv_, PhiG_;
+  Vec psi_prev_, xt_prev_, uh_prev_;
+  bool have_prev_ = false;
+  double mse_ = 0;
+  long ls_samples_ = 0, jumps_ = 0;
 };
 
 class ForceTarget : public HumanEstimator {

@@ -21,7 +21,9 @@
 //           L_h = R_h^-1 B' Ph (R_h = I: Li's L_h = B' Ph), c_b' = -g_c B' (xh - z). Discretised
 //           with the plant's exact zero-order hold (Phi = e^(A dt)), so on the linear engine the
 //           observer error is exactly 0 at the true law. Ph is kept symmetric with its actuated
-//           rows (those B reaches) authoritative, as Li's reference code does.
+//           rows (those B reaches) authoritative, as Li's reference code does. `update` picks
+//           Li's gradient, its normalised form, or a least-squares step on the same observer
+//           error (ObserverUpdate).
 //  force    the authors' baseline: the target moves along the integrated measured force,
 //           s_x' = k_f f_meas; K_h stays the prior.
 // Identifiability (rls, observer): the data's information matrix (no prior; forgotten like the
@@ -39,6 +41,17 @@ namespace phrisim {
 enum class EstimatorKind { rls, observer, force };
 const char* to_string(EstimatorKind k);  // "rls" | "observer" | "force"
 
+// How the observer adapts its estimate of the partner's law (docs/estimation.md).
+//  gradient            Li et al. 2019: Ph' = G xt e'.
+//  normalised_gradient Ph' = G xt e' / (1 + |e|^2): bounded steps for large errors.
+//  least_squares       an information-weighted step (a deviation from Li): the observer's
+//                      one-step prediction error xt_k+1 - (Phi - Gd) xt_k = Bd (uh_est - u_h)
+//                      gives the effort error, and [L_h, c_b] take the recursive least-squares
+//                      step on the regressor [-e; 1] (directional forgetting, intercept jump
+//                      detection as rls). It uses the state only, like Li's observer.
+enum class ObserverUpdate { gradient, normalised_gradient, least_squares };
+const char* to_string(ObserverUpdate u);
+
 struct EstimatorSpec {
   EstimatorKind kind = EstimatorKind::rls;
   double forgetting = 0.998;        // lambda in (0, 1] per sample (rls, and the information matrix)
@@ -51,7 +64,8 @@ struct EstimatorSpec {
   Mat observer_gain;          // observer: Gamma (2n x 2n); empty = observer_pole * I
   double observer_pole = 20;  // 1/s
   double bias_gain = 0;       // observer: g_c (0: no intercept, Li's original law)
-  double force_gain = 0.001;  // force: k_f, m/(N s)
+  ObserverUpdate update = ObserverUpdate::least_squares;  // observer
+  double force_gain = 0.001;                              // force: k_f, m/(N s)
   double identifiable_rcond = 1e-6;
 };
 

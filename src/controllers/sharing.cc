@@ -39,6 +39,7 @@ class SharingPolicy : public RobotPolicy {
     es.gamma_matrix = s.gamma;
     es.observer_gain = s.observer_gain;
     es.forgetting = 1.0;
+    es.update = ObserverUpdate::gradient;  // Li's own update
     EstimatorSetup setup;
     setup.A = A_;
     setup.B = B_;

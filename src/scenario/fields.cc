@@ -183,8 +183,8 @@ void visit_estimator(FieldVisitor& v, EstimatorSpec& e, int n,
            {"", "rls: P0 = this * I"});
   v.number("jump_threshold", e.jump_threshold, Range::nonneg, Inf::no,
            {"",
-            "rls: a prediction error above this many running RMS resets c (a new target); 0 = "
-            "off"});
+            "rls, observer least_squares: a prediction error above this many running RMS resets c "
+            "(a new target); 0 = off"});
   const Size n2 = state_size(n);
   v.matrix("gamma", e.gamma_matrix, n2, Definite::psd, 1.0, 1.0,
            {"", "observer: the adaptation gain of Ph_est (a number times I, a diagonal or rows)"});
@@ -192,6 +192,13 @@ void visit_estimator(FieldVisitor& v, EstimatorSpec& e, int n,
            {"1/s", "observer: Gamma of the state observer"});
   v.number("bias_gain", e.bias_gain, Range::nonneg, Inf::no,
            {"", "observer: adaptation gain of the intercept c (0: Li's law without one)"});
+  std::string update = to_string(e.update);
+  v.quiet_choice(
+      "update", update, {"gradient", "normalised_gradient", "least_squares"}, "least_squares",
+      {"", "observer: Li's gradient, it over 1 + e'e, or least squares on the observer error"});
+  e.update = update == "gradient"              ? ObserverUpdate::gradient
+             : update == "normalised_gradient" ? ObserverUpdate::normalised_gradient
+                                               : ObserverUpdate::least_squares;
   v.number("force_gain", e.force_gain, Range::any, Inf::no,
            {"m/(N s)", "force: the target's speed per newton measured"});
   v.number("identifiable_rcond", e.identifiable_rcond, Range::open01, Inf::no,

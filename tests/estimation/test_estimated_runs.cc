@@ -184,6 +184,31 @@ TEST(EstimatedRun, RlsFollowsAMindChangeWithinTwoSeconds) {
               known.summary["final_state"][0].get<double>(), 1e-3);
 }
 
+TEST(EstimatedRun, ObserverFollowsAMindChangeWithinTwoSeconds) {
+  // The same task with the observer (scenarios/estimation/mind_change_observer.yaml, its
+  // default least-squares update): the estimated target inside the 5 % band of
+  // estimation_summary.cc (5 % of |ref_h - ref_r| = 15 mm) from 5 s on, and K_h the synthetic
+  // human's CGT gain (solved here from its weights, independent of the estimator).
+  const RunOut est = run_text("extends: mind_change_observer.yaml\nname: t\n");
+  EXPECT_NEAR(est.at("refh_est_1", 2.99), 0.3, 0.05 * 0.3);
+  for (double t = 5.0; t <= 8.0; t += 0.5)
+    EXPECT_NEAR(est.at("refh_est_1", t), 0.6, 0.05 * 0.3) << t;
+  const double tc = est.summary["estimation"]["t_converged"].get<double>();
+  EXPECT_GE(tc, 3.0);
+  EXPECT_LE(tc, 5.0);
+  Game g = paper_game();
+  g.ref_h << 0.3, 0;
+  g.ref_r << 0.3, 0;
+  const ControllerGains cgt = solve_cgt(g, 0.2);
+  ASSERT_TRUE(cgt.ok());
+  Mat K(1, 2);
+  K << est.col.at("kh_est_1_1").back(), est.col.at("kh_est_1_2").back();
+  EXPECT_LT((K - cgt.K_h).norm() / cgt.K_h.norm(), 0.01) << K << " against " << cgt.K_h;
+  const RunOut known = run_text("extends: ../beyond/mind_change_base.yaml\nname: t\n");
+  EXPECT_NEAR(est.summary["final_state"][0].get<double>(),
+              known.summary["final_state"][0].get<double>(), 1e-3);
+}
+
 TEST(EstimatedRun, EstimationPassesThroughAnEnergyTank) {
   // RobotPolicy::estimation() through the tank: a tank that never limits (far more energy
   // than the run uses) gives the run without one, estimation block included.

@@ -201,6 +201,7 @@ TEST(Estimator, ObserverIsExactAtTheTrueLaw) {
   const Samples d = run(kPaper, K, v2(1, 0), Kr, v2(0.5, 0), 3000, 1.0);
   EstimatorSpec spec;
   spec.kind = EstimatorKind::observer;
+  spec.update = ObserverUpdate::gradient;  // Li's
   spec.gamma = 1e4;
   spec.bias_gain = 1e3;
   auto est = make_human_estimator(spec, setup_for(kPaper, K, v2(1, 0)));
@@ -221,6 +222,7 @@ TEST(Estimator, ObserverSetPointLawIsExactWhereverTheErrorIsCentred) {
   const Samples d = run(kPaper, K, v2(1, 0), Kr, v2(0.5, 0), 3000, 1.0);
   EstimatorSpec spec;
   spec.kind = EstimatorKind::observer;
+  spec.update = ObserverUpdate::gradient;  // Li's
   spec.gamma = 1e4;
   spec.bias_gain = 1e3;
   EstimatorSetup setup = setup_for(kPaper, K, v2(1, 0));
@@ -243,6 +245,7 @@ TEST(Estimator, ObserverConvergesToTheTrueGainUnderExcitation) {
   const Mat L = row2(40, 12), Lr = row2(30, 10);
   EstimatorSpec spec;
   spec.kind = EstimatorKind::observer;
+  spec.update = ObserverUpdate::gradient;  // Li's
   spec.gamma = 2e5;
   auto est = make_human_estimator(spec, setup_for(kPaper, row2(5, 1), v2(0, 0)));
   Vec z = Vec::Zero(2);
@@ -257,6 +260,92 @@ TEST(Estimator, ObserverConvergesToTheTrueGainUnderExcitation) {
   const HumanEstimate& e = est->estimate();
   EXPECT_LT((e.K_h - L).norm() / L.norm(), 0.01) << e.K_h;
   EXPECT_TRUE(e.identifiable);
+}
+
+TEST(Estimator, LeastSquaresObserverEqualsBatchLeastSquaresOnTheTrueEffort) {
+  // update: least_squares never sees u_h: it takes the effort error from the observer's
+  // one-step prediction error. On the exact ZOH plant that is the true effort, so without
+  // forgetting (and without jump detection) its [L_h; c] is the ridge least-squares solution on
+  // the measured efforts of all samples but the last (whose successor state is not seen yet).
+  const Mat K = row2(40, 12), Kr = row2(30, 10);
+  Samples d = run(kPaper, K, v2(1, 0), Kr, v2(0.5, 0), 3000, 2.0, 0.5);
+  EstimatorSpec spec;
+  spec.kind = EstimatorKind::observer;
+  spec.update = ObserverUpdate::least_squares;
+  spec.forgetting = 1.0;
+  spec.jump_threshold = 0;
+  spec.initial_covariance = 1e2;
+  const Mat K0 = row2(10, 1);
+  const Vec s0 = v2(0.5, 0);
+  auto est = make_human_estimator(spec, setup_for(kPaper, K0, s0));
+  // u_h passed as 0: the update does not read it.
+  for (size_t i = 0; i < d.z.size(); ++i) est->add(i * 1e-3, d.z[i], Vec::Zero(1), d.ur[i]);
+  d.z.pop_back();
+  d.uh.pop_back();
+  d.ur.pop_back();
+  Mat theta0(3, 1);
+  theta0 << K0.transpose(), K0 * s0;
+  const Mat ls = batch_ls(d, 1.0, spec.initial_covariance, theta0);
+  const HumanEstimate& e = est->estimate();
+  Mat theta(3, 1);
+  theta << e.K_h.transpose(), e.c;
+  EXPECT_LT((theta - ls).norm() / ls.norm(), 1e-8) << theta.transpose() << " / " << ls.transpose();
+  EXPECT_LT((e.K_h - K).norm() / K.norm(), 0.01);  // and near the truth despite the noise
+  // L_h = R_h^-1 B' Ph for the reported Ph (R_h = I).
+  EXPECT_LT((kPaper.B.transpose() * e.Ph - e.K_h).norm(), 1e-9 * e.K_h.norm());
+}
+
+TEST(Estimator, LeastSquaresObserverFollowsAMindChangeAtRest) {
+  // The set-point law centred at the believed set-point (as the robot's policy runs it): the
+  // target moves from 1 to 0.3 at 3 s; the intercept-jump detection lets c follow, L_h keeps
+  // the true gain.
+  const Mat K = row2(40, 12), Kr = row2(30, 10);
+  Samples a = run(kPaper, K, v2(1, 0), Kr, v2(0.5, 0), 3000, 0.0);
+  EstimatorSpec spec;
+  spec.kind = EstimatorKind::observer;
+  spec.update = ObserverUpdate::least_squares;
+  EstimatorSetup setup = setup_for(kPaper, row2(10, 1), v2(0.5, 0));
+  setup.setpoint_law = true;
+  auto est = make_human_estimator(spec, setup);
+  Vec centre = v2(0.5, 0);
+  for (size_t i = 0; i < a.z.size(); ++i) {
+    est->add(i * 1e-3, a.z[i], a.uh[i], a.ur[i], centre);
+    if (i % 10 == 9) centre = est->estimate().s_h;
+  }
+  EXPECT_NEAR(est->estimate().s_h(0), 1.0, 1e-5);
+  Vec z = kPaper.step(a.z.back(), a.uh.back() + a.ur.back());
+  for (int k = 0; k < 2000; ++k) {
+    const Vec uh = -K * (z - v2(0.3, 0)), ur = -Kr * (z - v2(0.5, 0));
+    est->add(3 + k * 1e-3, z, uh, ur, centre);
+    if (k % 10 == 9) centre = est->estimate().s_h;
+    z = kPaper.step(z, uh + ur);
+  }
+  EXPECT_NEAR(est->estimate().s_h(0), 0.3, 1e-5);
+  EXPECT_LT((est->estimate().K_h - K).norm() / K.norm(), 1e-5);
+  EXPECT_GE(est->estimate().jumps, 1);
+}
+
+TEST(Estimator, NormalisedGradientIsTheGradientOverOnePlusTheErrorSquared) {
+  // One step from a wrong prior: the normalised step is the plain one over 1 + |e|^2.
+  const Mat K = row2(40, 12), Kr = row2(30, 10);
+  const Samples d = run(kPaper, K, v2(1, 0), Kr, v2(0.5, 0), 3, 1.0);
+  EstimatorSpec spec;
+  spec.kind = EstimatorKind::observer;
+  spec.gamma = 1e4;
+  spec.update = ObserverUpdate::gradient;
+  auto plain = make_human_estimator(spec, setup_for(kPaper, row2(10, 1), v2(0, 0)));
+  spec.update = ObserverUpdate::normalised_gradient;
+  auto norm = make_human_estimator(spec, setup_for(kPaper, row2(10, 1), v2(0, 0)));
+  const Vec zr = v2(-2, 0);  // e = z - zr: |e| about 2
+  for (int i = 0; i < 2; ++i) {
+    plain->add(i * 1e-3, d.z[i], d.uh[i], d.ur[i], zr);
+    norm->add(i * 1e-3, d.z[i], d.uh[i], d.ur[i], zr);
+  }
+  // The first sample has no observer error (it starts on z); the second moves Ph.
+  const double w = 1 + (d.z[1] - zr).squaredNorm();
+  const Mat dP = plain->estimate().K_h - row2(10, 1), dN = norm->estimate().K_h - row2(10, 1);
+  ASSERT_GT(dP.norm(), 0);
+  EXPECT_LT((dN - dP / w).norm(), 1e-10 * dP.norm());
 }
 
 TEST(Estimator, ForceTargetIsTheIntegratedForce) {
