@@ -31,7 +31,11 @@ Mat pinv_sym(const Mat& S) {
 
 EstimatedPolicy::EstimatedPolicy(const Game& truth, ControllerType type, double alpha,
                                  const HumanModelSpec& spec, double dt, HumanWeightsFit fit)
-    : type_(type), alpha_(alpha), min_change_(spec.min_change), fit_(std::move(fit)) {
+    : type_(type),
+      alpha_(alpha),
+      min_change_(spec.min_change),
+      spec_tracking_(spec.estimator.tracking),
+      fit_(std::move(fit)) {
   const int n = truth.dof(), ns = truth.n_state();
   truth_ = solve_controller(truth, type, alpha);
   if (!truth_.ok())
@@ -84,7 +88,9 @@ EstimatedPolicy::EstimatedPolicy(const Game& truth, ControllerType type, double 
   setup.dt = dt;
   setup.prior_K = K0;
   setup.prior_s = s0;
-  setup.setpoint_law = true;  // u_h = -K_h z + c; the observer's error centred at the belief
+  // u_h = -K_h z + c, the observer's error centred at the belief; tracking: Li's law on the
+  // error from the robot's reference (the human is taken to track the same one).
+  setup.setpoint_law = !spec.estimator.tracking;
   try {
     estimator_ = make_human_estimator(spec.estimator, setup);
   } catch (const std::invalid_argument& e) {
@@ -95,7 +101,10 @@ EstimatedPolicy::EstimatedPolicy(const Game& truth, ControllerType type, double 
 void EstimatedPolicy::update(long k, double t, const Vec& z, const Vec& u_h_prev) {
   if (have_prev_) {
     const Vec& f = f_meas_.size() == u_h_prev.size() ? f_meas_ : u_h_prev;
-    estimator_->add(t_prev_, z_prev_, f, u_r_prev_, zref_prev_);
+    if (spec_tracking_)  // the last step's reference and effort (set after the last update)
+      estimator_->add(t_prev_, z_prev_, f, robot_.u_r(z_prev_), robot_.s_r);
+    else
+      estimator_->add(t_prev_, z_prev_, f, u_r_prev_, zref_prev_);
   }
   if (k > 0 && k % period_steps_ == 0) {
     const HumanEstimate& e = estimator_->estimate();

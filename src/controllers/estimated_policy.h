@@ -68,6 +68,7 @@ class EstimatedPolicy : public RobotPolicy {
 
   ControllerType type_;
   double alpha_, min_change_;
+  bool spec_tracking_ = false;  // estimator.law: tracking (samples on the robot's reference)
   long period_steps_;
   Mat solved_K_;  // the estimate of the last successful re-solve
   Vec solved_s_;

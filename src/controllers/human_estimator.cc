@@ -458,6 +458,20 @@ class ForceTarget : public HumanEstimator {
   HumanEstimate est_;
 };
 
+// rls on the tracking error: the wrapped estimator sees z - z_ref as the state.
+class OnTrackingError : public HumanEstimator {
+ public:
+  explicit OnTrackingError(std::unique_ptr<HumanEstimator> e) : e_(std::move(e)) {}
+  void add(double t, const Vec& z, const Vec& u_h, const Vec& u_r, const Vec& z_ref) override {
+    e_->add(t, z_ref.size() == z.size() ? Vec(z - z_ref) : z, u_h, u_r, Vec());
+  }
+  const HumanEstimate& estimate() const override { return e_->estimate(); }
+  EstimatorKind kind() const override { return e_->kind(); }
+
+ private:
+  std::unique_ptr<HumanEstimator> e_;
+};
+
 }  // namespace
 
 std::unique_ptr<HumanEstimator> make_human_estimator(const EstimatorSpec& spec,
@@ -465,6 +479,8 @@ std::unique_ptr<HumanEstimator> make_human_estimator(const EstimatorSpec& spec,
   check_setup(spec, setup);
   switch (spec.kind) {
     case EstimatorKind::rls:
+      if (spec.tracking)
+        return std::make_unique<OnTrackingError>(std::make_unique<Rls>(spec, setup));
       return std::make_unique<Rls>(spec, setup);
     case EstimatorKind::observer:
       return std::make_unique<Observer>(spec, setup);

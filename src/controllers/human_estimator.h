@@ -65,7 +65,11 @@ struct EstimatorSpec {
   double observer_pole = 20;  // 1/s
   double bias_gain = 0;       // observer: g_c (0: no intercept, Li's original law)
   ObserverUpdate update = ObserverUpdate::least_squares;  // observer
-  double force_gain = 0.001;                              // force: k_f, m/(N s)
+  // The partner's law is taken on the tracking error e = z - r(t) of the reference both know
+  // (Li et al.'s setting): u = -K e + c. rls then regresses on [-e; 1]; the callers give the
+  // observer Li's tracking law (EstimatorSetup::setpoint_law = false) and z_ref = r(t).
+  bool tracking = false;
+  double force_gain = 0.001;  // force: k_f, m/(N s)
   double identifiable_rcond = 1e-6;
 };
 

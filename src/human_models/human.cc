@@ -106,7 +106,7 @@ struct Human::Impl {
   std::unique_ptr<HumanEstimator> est;
   long est_period = 10;  // steps between re-solves
   Mat Kr_solved;         // the estimated K_r of the last best response
-  Vec z_prev, ur_prev, uh_prev;
+  Vec z_prev, ur_prev, uh_prev, s_prev;
   bool have_prev = false, have_ur = false;
   long est_updates = 0, est_failed = 0;
 
@@ -154,8 +154,8 @@ struct Human::Impl {
     setup.R_h = game.w.Rh;  // the robot's R_r is not known: the human's own
     setup.dt = dt;
     setup.prior_K = Kr0;
-    setup.prior_s = game.ref_h;  // the human assumes the robot agrees with it
-    setup.setpoint_law = true;
+    setup.prior_s = game.ref_h;                  // the human assumes the robot agrees with it
+    setup.setpoint_law = !b.estimator.tracking;  // tracking: Li's law on z - r(t)
     try {
       est = make_human_estimator(b.estimator, setup);
     } catch (const std::invalid_argument& e) {
@@ -170,7 +170,10 @@ struct Human::Impl {
   // One step of the human's estimate of the robot (the previous step's sample), and every
   // est_period steps its best response to the estimate when it moved.
   void learn() {
-    if (have_prev && have_ur) est->add((step - 1) * dt, z_prev, ur_prev, uh_prev, s);
+    // tracking: the robot's law on the error from the reference of the last step (s_prev).
+    if (have_prev && have_ur)
+      est->add((step - 1) * dt, z_prev, ur_prev, uh_prev,
+               spec.belief.estimator.tracking ? s_prev : s);
     if (step == 0 || step % est_period != 0) return;
     const HumanEstimate& e = est->estimate();
     if (!e.identifiable) return;
@@ -332,6 +335,7 @@ Vec Human::effort(const Vec& z_true) {
   if (m.est) {
     m.z_prev = z_true;
     m.uh_prev = m.u;
+    m.s_prev = m.s;
     m.have_prev = true;
     m.have_ur = false;
   }

@@ -199,6 +199,10 @@ void visit_estimator(FieldVisitor& v, EstimatorSpec& e, int n,
   e.update = update == "gradient"              ? ObserverUpdate::gradient
              : update == "normalised_gradient" ? ObserverUpdate::normalised_gradient
                                                : ObserverUpdate::least_squares;
+  std::string law = e.tracking ? "tracking" : "setpoint";
+  v.quiet_choice("law", law, {"setpoint", "tracking"}, "setpoint",
+                 {"", "the partner's law: u = -K z + c, or on the tracking error z - r(t) (Li's)"});
+  e.tracking = law == "tracking";
   v.number("force_gain", e.force_gain, Range::any, Inf::no,
            {"m/(N s)", "force: the target's speed per newton measured"});
   v.number("identifiable_rcond", e.identifiable_rcond, Range::open01, Inf::no,

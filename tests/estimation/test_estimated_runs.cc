@@ -275,6 +275,38 @@ TEST(EstimatedRun, HumanEstimatesTheRobotsGain) {
   EXPECT_GE(e["updates"].get<long>(), 1);
 }
 
+TEST(EstimatedRun, BothEstimatingInATrackingTaskReachTheNashGains) {
+  // scenarios/estimation/both_estimating_tracking.yaml (Li et al. 2019's Sim 1 task): neither
+  // player is told the other's law; the robot's estimate of K_h, its own K_r, the human's
+  // estimate of K_r and its own K_h end at the Nash gains, solved here as a mutual best
+  // response by iterating the two CAREs (independent of the estimators and of the loop).
+  const Mat A = (Mat(2, 2) << 0, 1, 0, -10).finished();  // M 0.05 kg, D 0.5 N s/m
+  const Mat B = (Mat(2, 1) << 0, 20).finished();
+  const Mat Qh = Vec((Vec(2) << 10, 0.4).finished()).asDiagonal();
+  const Mat Qr = Vec((Vec(2) << 15, 0.6).finished()).asDiagonal();
+  const Mat R = Mat::Identity(1, 1);
+  Mat Kh = solve_care(A, B, Qh, R).K, Kr = solve_care(A, B, Qr, R).K;
+  for (int it = 0; it < 500; ++it) {
+    Kh = solve_care(A - B * Kr, B, Qh, R).K;
+    Kr = solve_care(A - B * Kh, B, Qr, R).K;
+  }
+  const RunOut r = run_text("extends: both_estimating_tracking.yaml\nname: t\n");
+  auto last = [&](const char* a, const char* b) {
+    Mat K(1, 2);
+    K << r.col.at(a).back(), r.col.at(b).back();
+    return K;
+  };
+  const Mat kh_est = last("kh_est_1_1", "kh_est_1_2"), kr = last("kr_1_1", "kr_1_2");
+  EXPECT_LT((kh_est - Kh).norm() / Kh.norm(), 1e-3) << kh_est << " against " << Kh;
+  EXPECT_LT((kr - Kr).norm() / Kr.norm(), 1e-3) << kr << " against " << Kr;
+  const auto& he = r.summary.at("human_estimation");
+  EXPECT_LT((row_of(he["K_r_est"]) - Kr).norm() / Kr.norm(), 1e-3) << he.dump();
+  EXPECT_LT((row_of(he["K_h"]) - Kh).norm() / Kh.norm(), 1e-3) << he.dump();
+  // The prior (t = 0) is far off: the test sees the convergence, not the prior.
+  const Mat k0 = r.col.at("kh_est_1_1").front() * Mat::Ones(1, 1);
+  EXPECT_GT(std::abs(k0(0, 0) - Kh(0, 0)) / Kh(0, 0), 0.5);
+}
+
 TEST(EstimatedRun, Ur5SetPointWithinFiveMillimetresByThreeSeconds) {
   // scenarios/estimation/ur5.yaml: MuJoCo, the wrist sensor's force, prior ref_h = ref_r.
   const RunOut est = run_text("extends: ur5.yaml\nname: t\n");

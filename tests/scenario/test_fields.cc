@@ -66,7 +66,7 @@ TEST(ScenarioFields, EveryLeafIsWrittenAndReadBack) {
       "task: {ref_h_schedule: [[1, [2, 0]]], feedforward: 0.5}\n"
       "controller: {alpha: 0.4, arbitration: {gain: 0.03}, energy_tank: {enabled: true},\n"
       "             human_model: {source: known, prior: {gain: [[30, 4.5]]},\n"
-      "                           estimator: {update: gradient}}}\n"
+      "                           estimator: {update: gradient, law: tracking}}}\n"
       "human: {belief: {type: lqr, alpha: 0.3}, gain_scale: [[0, 1], [5, 2]], arm_mass: 1}\n"
       "metrics: {energy: true}\n"
       "video: {force_scale: 25}\n";
@@ -79,7 +79,7 @@ TEST(ScenarioFields, EveryLeafIsWrittenAndReadBack) {
       "plant: {dof: 1}\n"
       "controller: {type: ncgt, sharing: {C: [1, 1], C_schedule: [[1, [2, 2]]]}}\n"
       "human: {belief: {source: estimated, prior: {gain: [[1, 2]]}, estimator: {kind: rls,\n"
-      "                 update: gradient},\n"
+      "                 update: gradient, law: tracking},\n"
       "                 update_period: 0.02}}\n";
   const LoadedScenario l2 = load_scenario_text(text2, "every_leaf2.yaml");
   const std::string& y2 = l2.points.at(0).resolved_yaml();
