@@ -184,6 +184,31 @@ TEST(EstimatedRun, RlsFollowsAMindChangeWithinTwoSeconds) {
               known.summary["final_state"][0].get<double>(), 1e-3);
 }
 
+TEST(EstimatedRun, ObserverFollowsAMindChangeWithinTwoSeconds) {
+  // The same task with the observer (scenarios/estimation/mind_change_observer.yaml, its
+  // default least-squares update): the estimated target inside the 5 % band of
+  // estimation_summary.cc (5 % of |ref_h - ref_r| = 15 mm) from 5 s on, and K_h the synthetic
+  // human's CGT gain (solved here from its weights, independent of the estimator).
+  const RunOut est = run_text("extends: mind_change_observer.yaml\nname: t\n");
+  EXPECT_NEAR(est.at("refh_est_1", 2.99), 0.3, 0.05 * 0.3);
+  for (double t = 5.0; t <= 8.0; t += 0.5)
+    EXPECT_NEAR(est.at("refh_est_1", t), 0.6, 0.05 * 0.3) << t;
+  const double tc = est.summary["estimation"]["t_converged"].get<double>();
+  EXPECT_GE(tc, 3.0);
+  EXPECT_LE(tc, 5.0);
+  Game g = paper_game();
+  g.ref_h << 0.3, 0;
+  g.ref_r << 0.3, 0;
+  const ControllerGains cgt = solve_cgt(g, 0.2);
+  ASSERT_TRUE(cgt.ok());
+  Mat K(1, 2);
+  K << est.col.at("kh_est_1_1").back(), est.col.at("kh_est_1_2").back();
+  EXPECT_LT((K - cgt.K_h).norm() / cgt.K_h.norm(), 0.01) << K << " against " << cgt.K_h;
+  const RunOut known = run_text("extends: ../beyond/mind_change_base.yaml\nname: t\n");
+  EXPECT_NEAR(est.summary["final_state"][0].get<double>(),
+              known.summary["final_state"][0].get<double>(), 1e-3);
+}
+
 TEST(EstimatedRun, EstimationPassesThroughAnEnergyTank) {
   // RobotPolicy::estimation() through the tank: a tank that never limits (far more energy
   // than the run uses) gives the run without one, estimation block included.
@@ -248,6 +273,38 @@ TEST(EstimatedRun, HumanEstimatesTheRobotsGain) {
   EXPECT_LT((row_of(e["K_h"]) - Kh).norm() / Kh.norm(), 1e-3) << e.dump();
   EXPECT_TRUE(e["identifiable"].get<bool>());
   EXPECT_GE(e["updates"].get<long>(), 1);
+}
+
+TEST(EstimatedRun, BothEstimatingInATrackingTaskReachTheNashGains) {
+  // scenarios/estimation/both_estimating_tracking.yaml (Li et al. 2019's Sim 1 task): neither
+  // player is told the other's law; the robot's estimate of K_h, its own K_r, the human's
+  // estimate of K_r and its own K_h end at the Nash gains, solved here as a mutual best
+  // response by iterating the two CAREs (independent of the estimators and of the loop).
+  const Mat A = (Mat(2, 2) << 0, 1, 0, -10).finished();  // M 0.05 kg, D 0.5 N s/m
+  const Mat B = (Mat(2, 1) << 0, 20).finished();
+  const Mat Qh = Vec((Vec(2) << 10, 0.4).finished()).asDiagonal();
+  const Mat Qr = Vec((Vec(2) << 15, 0.6).finished()).asDiagonal();
+  const Mat R = Mat::Identity(1, 1);
+  Mat Kh = solve_care(A, B, Qh, R).K, Kr = solve_care(A, B, Qr, R).K;
+  for (int it = 0; it < 500; ++it) {
+    Kh = solve_care(A - B * Kr, B, Qh, R).K;
+    Kr = solve_care(A - B * Kh, B, Qr, R).K;
+  }
+  const RunOut r = run_text("extends: both_estimating_tracking.yaml\nname: t\n");
+  auto last = [&](const char* a, const char* b) {
+    Mat K(1, 2);
+    K << r.col.at(a).back(), r.col.at(b).back();
+    return K;
+  };
+  const Mat kh_est = last("kh_est_1_1", "kh_est_1_2"), kr = last("kr_1_1", "kr_1_2");
+  EXPECT_LT((kh_est - Kh).norm() / Kh.norm(), 1e-3) << kh_est << " against " << Kh;
+  EXPECT_LT((kr - Kr).norm() / Kr.norm(), 1e-3) << kr << " against " << Kr;
+  const auto& he = r.summary.at("human_estimation");
+  EXPECT_LT((row_of(he["K_r_est"]) - Kr).norm() / Kr.norm(), 1e-3) << he.dump();
+  EXPECT_LT((row_of(he["K_h"]) - Kh).norm() / Kh.norm(), 1e-3) << he.dump();
+  // The prior (t = 0) is far off: the test sees the convergence, not the prior.
+  const Mat k0 = r.col.at("kh_est_1_1").front() * Mat::Ones(1, 1);
+  EXPECT_GT(std::abs(k0(0, 0) - Kh(0, 0)) / Kh(0, 0), 0.5);
 }
 
 TEST(EstimatedRun, Ur5SetPointWithinFiveMillimetresByThreeSeconds) {
