@@ -25,14 +25,27 @@ echo "== the Cartesian game in 6 DOF on the UR5 (position and orientation, coupl
 "$phrisim" run "$root/scenarios/ur5/six_dof_coupled.yaml" -o "$results/ur5_six_dof"
 "$phrisim" run "$root/scenarios/ur5/six_dof_coupled.yaml" --set sim.engine=linear -o "$results/ur5_six_dof_linear"
 
-echo "== plots"
-"$py" "$root/scripts/plot_paper.py" "$results/paper" -o "$results/plots"
-"$py" "$root/scripts/plot_experiment.py" "$results/ur5_experiment_ioc" -o "$results/plots"
-"$py" "$root/scripts/plot_six_dof.py" "$results/ur5_six_dof" "$results/ur5_six_dof_linear" -o "$results/plots"
-
-echo "== video of the UR5 run (CGT, alpha 0.5)"
+# The plots (one Python process at a time) and the video (simulation and rendering, encoding on a
+# second thread) run side by side so both cores work; the plots' output is shown when they end.
+echo "== plots (in the background) and the video of the UR5 run (CGT, alpha 0.5)"
+plot_log="$(mktemp)"
+trap 'rm -f "$plot_log"' EXIT
+(
+  "$py" "$root/scripts/plot_paper.py" "$results/paper" -o "$results/plots"
+  "$py" "$root/scripts/plot_experiment.py" "$results/ur5_experiment_ioc" -o "$results/plots"
+  "$py" "$root/scripts/plot_six_dof.py" "$results/ur5_six_dof" "$results/ur5_six_dof_linear" -o "$results/plots"
+) >"$plot_log" 2>&1 &
+plots=$!
+video_status=0
 "$phrisim" render "$root/scenarios/ur5/experiment.yaml" --set 'sweep={}' \
-  --set sim.duration=5 --set 'metrics.windows=[3.5]' -o "$results/ur5_cgt_alpha0.5.mp4" --snapshot 1.5
+  --set sim.duration=5 --set 'metrics.windows=[3.5]' -o "$results/ur5_cgt_alpha0.5.mp4" --snapshot 1.5 ||
+  video_status=$?
+plot_status=0
+wait "$plots" || plot_status=$?
+echo "== plots"
+cat "$plot_log"
+if [ "$plot_status" -ne 0 ]; then echo "demo.sh: error: the plots failed (exit $plot_status)" >&2; exit "$plot_status"; fi
+if [ "$video_status" -ne 0 ]; then echo "demo.sh: error: the video failed (exit $video_status)" >&2; exit "$video_status"; fi
 
 cat <<MSG
 

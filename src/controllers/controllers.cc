@@ -11,9 +11,9 @@
 namespace phrisim {
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+constexpr double kMachineEps = std::numeric_limits<double>::epsilon();
 
-Mat or_zero(const Mat& M, Eigen::Index rows, Eigen::Index cols) {
+Mat sized_or_zero(const Mat& M, Eigen::Index rows, Eigen::Index cols) {
   return M.size() == 0 ? Mat::Zero(rows, cols) : M;
 }
 
@@ -49,12 +49,12 @@ GameData prepare(const Game& g, double alpha) {
   const Weights& w = g.w;
   for (const std::string& e :
        {check_size(g.A, ns, ns, "A"), check_size(g.Bh, ns, mh, "B_h"),
-        check_size(g.Br, ns, mr, "B_r"), check_size(or_zero(w.Qhh, ns, ns), ns, ns, "Q_hh"),
-        check_size(or_zero(w.Qhr, ns, ns), ns, ns, "Q_hr"),
-        check_size(or_zero(w.Qrh, ns, ns), ns, ns, "Q_rh"),
-        check_size(or_zero(w.Qrr, ns, ns), ns, ns, "Q_rr"), check_size(w.Rh, mh, mh, "R_h"),
-        check_size(w.Rr, mr, mr, "R_r"), check_size(or_zero(w.Rhr, mr, mr), mr, mr, "R_hr"),
-        check_size(or_zero(w.Rrh, mh, mh), mh, mh, "R_rh")}) {
+        check_size(g.Br, ns, mr, "B_r"), check_size(sized_or_zero(w.Qhh, ns, ns), ns, ns, "Q_hh"),
+        check_size(sized_or_zero(w.Qhr, ns, ns), ns, ns, "Q_hr"),
+        check_size(sized_or_zero(w.Qrh, ns, ns), ns, ns, "Q_rh"),
+        check_size(sized_or_zero(w.Qrr, ns, ns), ns, ns, "Q_rr"), check_size(w.Rh, mh, mh, "R_h"),
+        check_size(w.Rr, mr, mr, "R_r"), check_size(sized_or_zero(w.Rhr, mr, mr), mr, mr, "R_hr"),
+        check_size(sized_or_zero(w.Rrh, mh, mh), mh, mh, "R_rh")}) {
     if (!e.empty()) {
       d.error = e;
       return d;
@@ -73,18 +73,18 @@ GameData prepare(const Game& g, double alpha) {
   d.Bh = g.Bh;
   d.Br = g.Br;
   Weights wf = w;
-  wf.Qhh = or_zero(w.Qhh, ns, ns);
-  wf.Qhr = or_zero(w.Qhr, ns, ns);
-  wf.Qrh = or_zero(w.Qrh, ns, ns);
-  wf.Qrr = or_zero(w.Qrr, ns, ns);
+  wf.Qhh = sized_or_zero(w.Qhh, ns, ns);
+  wf.Qhr = sized_or_zero(w.Qhr, ns, ns);
+  wf.Qrh = sized_or_zero(w.Qrh, ns, ns);
+  wf.Qrr = sized_or_zero(w.Qrr, ns, ns);
   const CombinedWeights c = combine_weights(wf, alpha);
   d.Qh = c.Q_h;
   d.Qr = c.Q_r;
   d.Qgt = c.Q_gt;
   d.Rh = w.Rh;
   d.Rr = w.Rr;
-  d.Rhr = or_zero(w.Rhr, mr, mr);
-  d.Rrh = or_zero(w.Rrh, mh, mh);
+  d.Rhr = sized_or_zero(w.Rhr, mr, mr);
+  d.Rrh = sized_or_zero(w.Rrh, mh, mh);
   for (const auto& [M, name] : {std::pair<const Mat&, const char*>{d.Rhr, "R_hr"},
                                 std::pair<const Mat&, const char*>{d.Rrh, "R_rh"}}) {
     if ((M - M.transpose()).norm() > 1e-10 * M.norm() ||
@@ -123,7 +123,7 @@ void shared_reference(const GameData& d, const Vec& ref_h, const Vec& ref_r, Vec
   const Eigen::SelfAdjointEigenSolver<Mat> es(0.5 * (d.Qgt + d.Qgt.transpose()));
   const Vec& lam = es.eigenvalues();
   const Mat& V = es.eigenvectors();
-  const double thr = static_cast<double>(ns) * kEps * lam.cwiseAbs().maxCoeff();
+  const double thr = static_cast<double>(ns) * kMachineEps * lam.cwiseAbs().maxCoeff();
   Vec inv_lam = Vec::Zero(ns);
   Vec null_weight = Vec::Zero(ns);
   for (Eigen::Index k = 0; k < ns; ++k) {
@@ -197,7 +197,7 @@ bool newton_step(const GameData& d, const NcgtEval& e, const Mat& Ph, const Mat&
   Vec rhs(2 * N2);
   rhs << -Eigen::Map<const Vec>(e.Fh.data(), N2), -Eigen::Map<const Vec>(e.Fr.data(), N2);
   const Eigen::PartialPivLU<Mat> lu(J);
-  if (!(lu.rcond() > kEps)) return false;
+  if (!(lu.rcond() > kMachineEps)) return false;
   const Vec x = lu.solve(rhs);
   if (!x.allFinite()) return false;
   dPh = Eigen::Map<const Mat>(x.data(), N, N);
