@@ -57,11 +57,29 @@ endfunction()
 set(PHRISIM_DATA_SOURCE_DIR "${CMAKE_SOURCE_DIR}")
 set(PHRISIM_DATA_INSTALL_DIR "${CMAKE_INSTALL_FULL_DATADIR}/phrisim")
 
+# Unity build of src/'s libraries (scripts/build.sh's Release build): each library compiles as
+# two units, so Eigen's headers and its kernels are parsed and instantiated once per unit, not
+# once per file (cold compile CPU of `--target phrisim`: BENCHMARKS.md). The tests, benchmarks
+# and the sanitizer build (scripts/test.sh) compile every file alone.
+option(PHRISIM_UNITY "Compile src/'s libraries as unity builds (two units per library)" OFF)
 foreach(room common controllers human_models io scenario sim sim/mujoco render runner batch cli python)
   if(EXISTS "${CMAKE_SOURCE_DIR}/src/${room}/CMakeLists.txt")
     add_subdirectory(src/${room})
   endif()
 endforeach()
+if(PHRISIM_UNITY)
+  # Two units per library keep both cores of a small machine busy (Makefiles build one library
+  # after the libraries it links).
+  foreach(lib common controllers human io scenario sim sim_spec mujoco render runner batch)
+    get_target_property(srcs phrisim_${lib} SOURCES)
+    list(LENGTH srcs n)
+    math(EXPR half "(${n} + 1) / 2")
+    set_target_properties(phrisim_${lib} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${half})
+    # A class of one file with members of that file's anonymous-namespace types (the pimpls):
+    # GCC warns about it only when the file is included, as in a unity unit.
+    target_compile_options(phrisim_${lib} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-subobject-linkage>)
+  endforeach()
+endif()
 
 if(PHRISIM_BUILD_TESTS)
   enable_testing()

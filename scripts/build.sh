@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # Configures and builds phrisim. Usage: scripts/build.sh [BUILD_DIR] [--target T]... [cmake args...]
 # Without --target everything is built (the binary, tests, benchmarks); scripts/demo.sh builds
-# only `--target phrisim`. ccache is used when it is installed.
+# only `--target phrisim`. ccache is used when it is installed. src/'s libraries compile as unity
+# builds (PHRISIM_UNITY: about half the cold compile CPU); -DPHRISIM_UNITY=OFF compiles each file
+# alone (scripts/test.sh's sanitizer build does).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-$root/build}"
 shift || true
 targets=()
-cmake_args=()
+cmake_args=(-DPHRISIM_UNITY=ON)  # first, so a -DPHRISIM_UNITY=OFF of the caller wins
 while [ $# -gt 0 ]; do
   if [ "$1" = "--target" ]; then targets+=(--target "$2"); shift 2; else cmake_args+=("$1"); shift; fi
 done

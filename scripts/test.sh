@@ -13,7 +13,8 @@ echo "== Release build and tests"
 if [ "${PHRISIM_SKIP_SANITIZERS:-0}" != "1" ]; then
   echo "== ASan + UBSan build and tests"
   # -O1 without debug info: sanitizer reports stay readable, and the build stays short on 2 cores.
-  "$root/scripts/build.sh" "$root/build-asan" -DPHRISIM_SANITIZE=ON -DPHRISIM_BUILD_BENCH=OFF \
+  # Not a unity build: every file of src/ still compiles alone (its own includes, no clashes).
+  "$root/scripts/build.sh" "$root/build-asan" -DPHRISIM_SANITIZE=ON -DPHRISIM_UNITY=OFF -DPHRISIM_BUILD_BENCH=OFF \
     -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS=-O1 -DCMAKE_C_FLAGS=-O1
   export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1"
   export LSAN_OPTIONS="suppressions=$root/tests/lsan.supp"

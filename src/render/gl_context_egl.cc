@@ -49,7 +49,7 @@ struct EglApi {
 };
 
 template <class F>
-void resolve(void* lib, F& f, const char* name) {
+void resolve_egl(void* lib, F& f, const char* name) {
   f = reinterpret_cast<F>(dlsym(lib, name));
   if (!f) throw RunError(std::string("video.backend egl: libEGL.so.1 has no ") + name);
 }
@@ -63,19 +63,19 @@ EglApi load_egl() {
     throw RunError(std::string("video.backend egl: cannot load libEGL.so.1: ") +
                    (why ? why : "unknown reason"));
   }
-  resolve(api.lib, api.GetProcAddress, "eglGetProcAddress");
-  resolve(api.lib, api.GetError, "eglGetError");
-  resolve(api.lib, api.GetDisplay, "eglGetDisplay");
-  resolve(api.lib, api.Initialize, "eglInitialize");
-  resolve(api.lib, api.QueryString, "eglQueryString");
-  resolve(api.lib, api.BindAPI, "eglBindAPI");
-  resolve(api.lib, api.ChooseConfig, "eglChooseConfig");
-  resolve(api.lib, api.CreateContext, "eglCreateContext");
-  resolve(api.lib, api.DestroyContext, "eglDestroyContext");
-  resolve(api.lib, api.CreatePbufferSurface, "eglCreatePbufferSurface");
-  resolve(api.lib, api.DestroySurface, "eglDestroySurface");
-  resolve(api.lib, api.MakeCurrent, "eglMakeCurrent");
-  resolve(api.lib, api.ReleaseThread, "eglReleaseThread");
+  resolve_egl(api.lib, api.GetProcAddress, "eglGetProcAddress");
+  resolve_egl(api.lib, api.GetError, "eglGetError");
+  resolve_egl(api.lib, api.GetDisplay, "eglGetDisplay");
+  resolve_egl(api.lib, api.Initialize, "eglInitialize");
+  resolve_egl(api.lib, api.QueryString, "eglQueryString");
+  resolve_egl(api.lib, api.BindAPI, "eglBindAPI");
+  resolve_egl(api.lib, api.ChooseConfig, "eglChooseConfig");
+  resolve_egl(api.lib, api.CreateContext, "eglCreateContext");
+  resolve_egl(api.lib, api.DestroyContext, "eglDestroyContext");
+  resolve_egl(api.lib, api.CreatePbufferSurface, "eglCreatePbufferSurface");
+  resolve_egl(api.lib, api.DestroySurface, "eglDestroySurface");
+  resolve_egl(api.lib, api.MakeCurrent, "eglMakeCurrent");
+  resolve_egl(api.lib, api.ReleaseThread, "eglReleaseThread");
   return api;
 }
 

@@ -14,7 +14,7 @@ using namespace scenario_detail;
 
 std::string code(const std::string& s) { return "`" + s + "`"; }
 
-std::string num(double x) { return yaml_number(x); }
+std::string doc_num(double x) { return yaml_number(x); }
 
 // The doc's words for a range: range_text in code quotes, "any finite", "(0, 1)".
 std::string range_words(Range r) {
@@ -58,7 +58,7 @@ class DocVisitor final : public FieldVisitor {
     row(key, type, "", d, "");
   }
   void number(const char* k, double& x, Range r, Inf inf, const Doc& d) override {
-    row(k, inf == Inf::allowed ? "number, *.inf allowed*" : "number", code(num(x)), d,
+    row(k, inf == Inf::allowed ? "number, *.inf allowed*" : "number", code(doc_num(x)), d,
         range_words(r));
   }
   void optional_number(const char* k, std::optional<double>&, Range r, const Doc& d) override {
@@ -92,20 +92,20 @@ class DocVisitor final : public FieldVisitor {
   void matrix(const char* k, Mat&, const Size& size, Definite def, double pos, double vel,
               const Doc& d) override {
     const std::string n = dof_words(size);
-    std::string value = code(num(pos));
+    std::string value = code(doc_num(pos));
     if (size.per_dof == 1 && pos != 0) value += " (times I)";
     if (size.per_dof == 2 && pos != vel)
-      value = code("diag(" + num(pos) + " (n times), " + num(vel) + " (n times))");
+      value = code("diag(" + doc_num(pos) + " (n times), " + doc_num(vel) + " (n times))");
     row(k, "matrix " + n + " x " + n, value, d, def == Definite::spd ? "SPD" : "PSD");
   }
   void state_vector(const char* k, Vec&, const Size& size, double pos, const Doc& d) override {
     row(k, "vector " + dof_words(size),
-        pos == 0 ? "all zeros" : code("[" + num(pos) + " (n times), 0 (n times)]"), d, "");
+        pos == 0 ? "all zeros" : code("[" + doc_num(pos) + " (n times), 0 (n times)]"), d, "");
   }
   void reference(const char* k, Vec&, std::optional<RefTrajectory>&, const Size& size, double pos,
                  const Doc& d) override {
     row(k, "vector " + dof_words(size) + " or trajectory",
-        pos == 0 ? "all zeros" : code("[" + num(pos) + " (n times), 0 (n times)]"), d,
+        pos == 0 ? "all zeros" : code("[" + doc_num(pos) + " (n times), 0 (n times)]"), d,
         "trajectory: `{kind: sine}` (or multisine, min_jerk, table; see below)");
   }
   void matrix_schedule(const char* k, std::vector<std::pair<double, Mat>>&, const Size& size,
@@ -123,7 +123,7 @@ class DocVisitor final : public FieldVisitor {
   }
   void number_or_schedule(const char* k, double& x, std::vector<std::pair<double, double>>&,
                           Range values, Range, const char*, const Doc& d) override {
-    row(k, "number or schedule", code(num(x)), d, range_words(values));
+    row(k, "number or schedule", code(doc_num(x)), d, range_words(values));
   }
   void number_list(const char* k, std::vector<double>&, const char*, const Doc& d) override {
     row(k, "list of numbers", "", d, "non-empty");
