@@ -2,7 +2,7 @@
 # Configures and builds phrisim. Usage: scripts/build.sh [BUILD_DIR] [--target T]... [cmake args...]
 # Without --target everything is built (the binary, tests, benchmarks); scripts/demo.sh builds
 # only `--target phrisim`. ccache is used when it is installed. src/'s libraries compile as unity
-# builds (PHRISIM_UNITY: about half the cold compile CPU); -DPHRISIM_UNITY=OFF compiles each file
+# builds (PHRISIM_UNITY: 29 % less cold compile CPU, BENCHMARKS.md); -DPHRISIM_UNITY=OFF compiles each file
 # alone (scripts/test.sh's sanitizer build does).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
