@@ -2,6 +2,7 @@
 // EstimatedPolicy (estimator update every step, re-solve every update_period = 10 steps)
 // against FixedPolicy, and whole UR5 loops with either, in the same run.
 #include <benchmark/benchmark.h>
+#include <cmath>
 
 #include "controllers/estimated_policy.h"
 #include "human_models/human.h"
@@ -83,13 +84,15 @@ BENCHMARK(BM_EstimatedPolicyStep)
     ->Args({static_cast<int>(EstimatorKind::observer), static_cast<int>(ControllerType::ncgt), 0});
 
 #ifdef PHRISIM_HAVE_MUJOCO
-// 2 s UR5 episodes (experiment.yaml, CGT alpha 0.5): time per step = time per episode / 2000.
+// UR5 episodes (experiment.yaml, CGT alpha 0.5) of state.range(0) s: 2 s, and 10 s, the
+// shipped scenario's length (the re-solves happen while the estimate moves, in the first
+// 0.55 s, so the longer run spreads them thinner). Time per step = time per episode / steps.
 template <class MakePolicy>
 void run_ur5(benchmark::State& state, MakePolicy make) {
   static const auto scene = load_ur5_scene();
   Scenario sc = support::ur5_experiment();
-  sc.sim.duration = 2;
-  sc.metrics.windows = {2};
+  sc.sim.duration = static_cast<double>(state.range(0));
+  sc.metrics.windows = {sc.sim.duration};
   const Game g = game_of(sc);
   LoopOutputs out;
   long steps = 0;
@@ -101,7 +104,7 @@ void run_ur5(benchmark::State& state, MakePolicy make) {
     state.ResumeTiming();
     const LoopResult r = run_stepped(sc, g, *p, human, engine, out);
     if (!r.ok) state.SkipWithError(r.reason.c_str());
-    steps += 2000;
+    steps += std::lround(sc.sim.duration / sc.sim.dt);
   }
   state.SetItemsProcessed(steps);
 }
@@ -115,8 +118,8 @@ void BM_Ur5LoopEstimatedRlsCgt(benchmark::State& state) {
     return estimated(sc, g, EstimatorKind::rls, ControllerType::cgt);
   });
 }
-BENCHMARK(BM_Ur5LoopFixed)->MinTime(1.0);
-BENCHMARK(BM_Ur5LoopEstimatedRlsCgt)->MinTime(1.0);
+BENCHMARK(BM_Ur5LoopFixed)->Arg(2)->Arg(10)->MinTime(1.0);
+BENCHMARK(BM_Ur5LoopEstimatedRlsCgt)->Arg(2)->Arg(10)->MinTime(1.0);
 #endif
 
 }  // namespace
