@@ -16,6 +16,10 @@ done
 if command -v ccache >/dev/null; then
   cmake_args+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 fi
+# A new build folder uses Ninja: it compiles a unit as soon as its own inputs are there, where
+# Makefiles wait for every library it links (the cold demo build's cores idled at each
+# library). An existing folder keeps the generator it was made with.
+if [ ! -f "$build/CMakeCache.txt" ] && command -v ninja >/dev/null; then cmake_args+=(-G Ninja); fi
 jobs="$(nproc 2>/dev/null || echo 2)"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release "${cmake_args[@]}" >/dev/null
 cmake --build "$build" -j "$jobs" "${targets[@]}"
