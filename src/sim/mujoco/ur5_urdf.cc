@@ -61,7 +61,37 @@ Eigen::Isometry3d UrdfChain::link_pose(const std::vector<double>& q, size_t link
   return T;
 }
 
+namespace {
+
+// TinyXML (under urdfdom) skips a UTF-8 lead byte's whole sequence without looking, so a lead
+// byte near the end reads past the text (found by fuzz_urdf): refuse bytes that are not UTF-8.
+void require_utf8(const std::string& xml, const std::string& name) {
+  size_t line = 1, col = 1;
+  for (size_t i = 0; i < xml.size(); ++col) {
+    const auto b = static_cast<unsigned char>(xml[i]);
+    const size_t len = b < 0x80                   ? 1
+                       : (b >= 0xC2 && b <= 0xDF) ? 2
+                       : (b & 0xF0) == 0xE0       ? 3
+                       : (b >= 0xF0 && b <= 0xF4) ? 4
+                                                  : 0;
+    bool ok = len > 0 && i + len <= xml.size();
+    for (size_t k = 1; ok && k < len; ++k)
+      ok = (static_cast<unsigned char>(xml[i + k]) & 0xC0) == 0x80;
+    if (!ok)
+      throw InputError(name + ":" + std::to_string(line) + ":" + std::to_string(col) +
+                       ": error: not UTF-8 text (byte " + std::to_string(i) + ")");
+    if (b == '\n') {
+      ++line;
+      col = 0;
+    }
+    i += len;
+  }
+}
+
+}  // namespace
+
 UrdfChain parse_urdf_chain(const std::string& xml, const std::string& name) {
+  require_utf8(xml, name);
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
   if (!model) throw InputError(name + ": error: not a valid URDF (urdfdom could not parse it)");
   UrdfChain chain;
