@@ -419,8 +419,7 @@ class Observer : public LazyEstimator {
     else
       mse_ = ls_samples_ == 0 ? e2 : 0.95 * mse_ + 0.05 * e2;
     ++ls_samples_;
-    Vec Hpsi;  // work space
-    Information<Eigen::Dynamic>::forget(H_, psi_prev_, lambda_, true, Hpsi);
+    Information<Eigen::Dynamic>::forget(H_, psi_prev_, lambda_, true, Hpsi_);
     if (jump) {
       Mat P = H_.ldlt().solve(Mat::Identity(m, m));
       P.row(m - 1).setZero();
@@ -497,6 +496,7 @@ class Observer : public LazyEstimator {
   // least_squares: the parameters, their information, the last sample's values.
   Mat theta_, H_, Bd_pinv_, PhiG_;
   Vec psi_prev_, xt_prev_, uh_prev_;
+  Vec Hpsi_;  // ls_step's work space: no allocation per sample once sized
   bool have_prev_ = false;
   double mse_ = 0;
   long ls_samples_ = 0, jumps_ = 0;
